@@ -13,20 +13,7 @@ pub const PITCH_SINGULARITY_MARGIN: f64 = 1e-6;
 /// It is orthonormal with determinant +1 for every attitude.
 #[must_use]
 pub fn rotation_body_to_earth(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (spsi, cpsi) = psi.sin_cos();
-    Matrix3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    )
+    EulerTrig::new(phi, theta, psi).rotation_body_to_earth()
 }
 
 /// `J2(eta2) = T(phi, theta)`: body angular rates `(p, q, r)` to Euler-angle rates.
@@ -35,16 +22,84 @@ pub fn rotation_body_to_earth(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 /// [`DynamicsError::EulerSingularity`] when `|theta|` is within
 /// [`PITCH_SINGULARITY_MARGIN`] of 90 degrees, where `T` is singular.
 pub fn angular_rate_transform(phi: f64, theta: f64) -> Result<Matrix3<f64>, DynamicsError> {
-    let cth = theta.cos();
-    if !theta.is_finite()
-        || (theta.abs() - std::f64::consts::FRAC_PI_2).abs() < PITCH_SINGULARITY_MARGIN
-        || cth.abs() < PITCH_SINGULARITY_MARGIN
-    {
+    if !theta.is_finite() || (theta.abs() - std::f64::consts::FRAC_PI_2).abs() < PITCH_SINGULARITY_MARGIN {
         return Err(DynamicsError::EulerSingularity { theta_deg: theta.to_degrees() });
     }
-    let (sphi, cphi) = phi.sin_cos();
-    let tth = theta.tan();
-    Ok(Matrix3::new(1.0, sphi * tth, cphi * tth, 0.0, cphi, -sphi, 0.0, sphi / cth, cphi / cth))
+    EulerTrig::new(phi, theta, 0.0).angular_rate_transform()
+}
+
+/// The sines and cosines of the Euler angles `(phi, theta, psi)`, computed once per
+/// evaluation and shared by `J1`, `J2` and `g(eta)`: trigonometry is most of the cost
+/// of the rigid-body part of a right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTrig {
+    /// `sin(phi)`.
+    pub sin_phi: f64,
+    /// `cos(phi)`.
+    pub cos_phi: f64,
+    /// `sin(theta)`.
+    pub sin_theta: f64,
+    /// `cos(theta)`.
+    pub cos_theta: f64,
+    /// `sin(psi)`.
+    pub sin_psi: f64,
+    /// `cos(psi)`.
+    pub cos_psi: f64,
+}
+
+impl EulerTrig {
+    /// Level attitude (`phi = theta = 0`) with yaw `psi`.
+    #[must_use]
+    pub fn level(psi: f64) -> Self {
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        Self { sin_phi: 0.0, cos_phi: 1.0, sin_theta: 0.0, cos_theta: 1.0, sin_psi, cos_psi }
+    }
+
+    /// The sines and cosines of the given angles (rad).
+    #[must_use]
+    pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let (sin_theta, cos_theta) = theta.sin_cos();
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        Self { sin_phi, cos_phi, sin_theta, cos_theta, sin_psi, cos_psi }
+    }
+
+    /// The pitch angle theta (rad), for messages.
+    #[must_use]
+    pub fn theta(&self) -> f64 {
+        self.sin_theta.atan2(self.cos_theta)
+    }
+
+    /// `J1 = R(phi, theta, psi)`, as [`rotation_body_to_earth`].
+    #[must_use]
+    pub fn rotation_body_to_earth(&self) -> Matrix3<f64> {
+        let Self { sin_phi: sphi, cos_phi: cphi, sin_theta: sth, cos_theta: cth, sin_psi: spsi, cos_psi: cpsi } = *self;
+        Matrix3::new(
+            cpsi * cth,
+            -spsi * cphi + cpsi * sth * sphi,
+            spsi * sphi + cpsi * cphi * sth,
+            spsi * cth,
+            cpsi * cphi + sphi * sth * spsi,
+            -cpsi * sphi + sth * spsi * cphi,
+            -sth,
+            cth * sphi,
+            cth * cphi,
+        )
+    }
+
+    /// `J2 = T(phi, theta)`, as [`angular_rate_transform`].
+    ///
+    /// # Errors
+    /// [`DynamicsError::EulerSingularity`] when `|cos(theta)|` is below
+    /// [`PITCH_SINGULARITY_MARGIN`].
+    pub fn angular_rate_transform(&self) -> Result<Matrix3<f64>, DynamicsError> {
+        let Self { sin_phi: sphi, cos_phi: cphi, sin_theta: sth, cos_theta: cth, .. } = *self;
+        if cth.is_nan() || cth.abs() < PITCH_SINGULARITY_MARGIN {
+            return Err(DynamicsError::EulerSingularity { theta_deg: self.theta().to_degrees() });
+        }
+        let tth = sth / cth;
+        Ok(Matrix3::new(1.0, sphi * tth, cphi * tth, 0.0, cphi, -sphi, 0.0, sphi / cth, cphi / cth))
+    }
 }
 
 /// The full 6x6 Euler transform `J(eta) = diag(J1, J2)` of equation (1).

@@ -2,6 +2,8 @@
 
 use nalgebra::Vector6;
 
+use crate::frames::EulerTrig;
+
 /// Standard gravity on Earth, m/s^2 (the reference model uses 9.81).
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
@@ -20,8 +22,13 @@ pub const STANDARD_GRAVITY: f64 = 9.81;
 /// CoG is the origin.
 #[must_use]
 pub fn gravity_restoring(mass: f64, gravity: f64, phi: f64, theta: f64) -> Vector6<f64> {
+    gravity_restoring_trig(mass, gravity, &EulerTrig::new(phi, theta, 0.0))
+}
+
+/// [`gravity_restoring`] from the sines and cosines already computed for `J(eta)`.
+#[must_use]
+pub fn gravity_restoring_trig(mass: f64, gravity: f64, trig: &EulerTrig) -> Vector6<f64> {
     let weight = mass * gravity;
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    let EulerTrig { sin_phi: sphi, cos_phi: cphi, sin_theta: sth, cos_theta: cth, .. } = *trig;
     Vector6::new(weight * sth, -weight * cth * sphi, -weight * cth * cphi, 0.0, 0.0, 0.0)
 }

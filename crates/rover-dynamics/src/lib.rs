@@ -37,7 +37,7 @@ pub mod terrain;
 
 pub use damping::Damping;
 pub use error::DynamicsError;
-pub use gravity::{STANDARD_GRAVITY, gravity_restoring};
+pub use gravity::{STANDARD_GRAVITY, gravity_restoring, gravity_restoring_trig};
 pub use rigid_body::RigidBody;
 pub use terrain::{FlatTerrain, HeightMap, InclinedPlane, Terrain, TerrainAttitude};
 

@@ -74,6 +74,18 @@ impl RigidBody {
         c
     }
 
+    /// `C(nu) nu` without forming the matrix: `(-(m nu1) x nu2, -(m nu1) x nu1 - (I nu2) x nu2)`,
+    /// where the middle cross product vanishes. Equal to `coriolis_matrix(nu) * nu`.
+    #[must_use]
+    pub fn coriolis_force(&self, nu: &Vector6<f64>) -> Vector6<f64> {
+        let linear = Vector3::new(nu[0], nu[1], nu[2]);
+        let angular = Vector3::new(nu[3], nu[4], nu[5]);
+        let [ix, iy, iz] = self.inertia;
+        let force = -(linear * self.mass).cross(&angular);
+        let moment = -Vector3::new(ix * nu[3], iy * nu[4], iz * nu[5]).cross(&angular);
+        Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z)
+    }
+
     /// Kinetic energy `0.5 nu^T M nu` in J.
     #[must_use]
     pub fn kinetic_energy(&self, nu: &Vector6<f64>) -> f64 {

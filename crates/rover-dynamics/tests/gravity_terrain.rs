@@ -6,9 +6,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use approx::{assert_abs_diff_eq, assert_relative_eq};
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use rover_dynamics::frames::rotation_body_to_earth;
+use rover_dynamics::frames::{EulerTrig, rotation_body_to_earth};
 use rover_dynamics::terrain::InclinedPlane;
-use rover_dynamics::{DynamicsError, FlatTerrain, STANDARD_GRAVITY, Terrain, gravity_restoring};
+use rover_dynamics::{
+    DynamicsError, FlatTerrain, STANDARD_GRAVITY, Terrain, gravity_restoring, gravity_restoring_trig,
+};
 
 const MASS: f64 = 2.148;
 const WEIGHT: f64 = MASS * STANDARD_GRAVITY;
@@ -83,6 +85,30 @@ proptest! {
         let down = -plane.up_normal(3.0, -2.0);
         prop_assert!((body_z - down).norm() <= 1e-12, "body z {body_z} vs down normal {down}");
         prop_assert!((down.norm() - 1.0).abs() <= 1e-14);
+    }
+
+    #[test]
+    fn terrain_trigonometry_is_that_of_its_attitude(slope in -1.5..1.5f64, uphill in -PI..PI, psi in -PI..PI) {
+        // The right-hand side takes the sines and cosines from the normal directly; they
+        // must be those of the angles `attitude` reports, and give the same J1 and g(eta).
+        let plane = InclinedPlane::new(slope, uphill).expect("a valid slope");
+        for terrain in [&plane as &dyn Terrain, &FlatTerrain] {
+            let a = terrain.attitude(3.0, -2.0, psi);
+            let trig = terrain.euler_trig(3.0, -2.0, psi);
+            let expected = EulerTrig::new(a.phi, a.theta, psi);
+            for (got, want) in [
+                (trig.sin_phi, expected.sin_phi),
+                (trig.cos_phi, expected.cos_phi),
+                (trig.sin_theta, expected.sin_theta),
+                (trig.cos_theta, expected.cos_theta),
+                (trig.sin_psi, expected.sin_psi),
+                (trig.cos_psi, expected.cos_psi),
+            ] {
+                prop_assert!((got - want).abs() <= 1e-14, "{got} vs {want} at slope {slope}, psi {psi}");
+            }
+            let g = gravity_restoring_trig(2.0, STANDARD_GRAVITY, &trig);
+            prop_assert!((g - gravity_restoring(2.0, STANDARD_GRAVITY, a.phi, a.theta)).amax() <= 1e-12);
+        }
     }
 
     #[test]

@@ -38,6 +38,14 @@ proptest! {
     }
 
     #[test]
+    fn coriolis_force_is_the_matrix_product(body in body(), nu in velocity()) {
+        // The right-hand side uses the cross-product form; it must be Fossen's C(nu) nu.
+        let (direct, product) = (body.coriolis_force(&nu), body.coriolis_matrix(&nu) * nu);
+        let scale = body.mass().max(body.inertia().into_iter().fold(0.0, f64::max)) * nu.norm_squared();
+        prop_assert!((direct - product).amax() <= 1e-14 * scale.max(1.0), "{direct} vs {product}");
+    }
+
+    #[test]
     fn coriolis_is_skew_symmetric(body in body(), nu in velocity()) {
         // Fossen's C(nu) derived from a symmetric M is skew-symmetric; that is the
         // structural reason it does no work for *any* vector, not just for nu.

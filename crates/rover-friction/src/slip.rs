@@ -65,6 +65,14 @@ impl Slip {
         let den = u_wc.abs().max(u_tan.abs()).max(low_speed.velocity_floor);
         let x = (u_tan - u_wc) / den;
         let y = v_wc / den;
-        Self { x, y, resultant: x.hypot(y) }
+        Self { x, y, resultant: magnitude(x, y) }
     }
+}
+
+/// `sqrt(x^2 + y^2)` without `hypot`'s guard against overflow: slips and velocities are
+/// far below 1e150, and libm's `hypot` costs several times a square root.
+#[inline]
+#[must_use]
+pub fn magnitude(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
 }

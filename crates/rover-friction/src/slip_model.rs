@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check, positive};
 use crate::load::{LoadModel, LoadStatus, WeightDistribution};
-use crate::slip::{LowSpeed, Slip, wheel_centre_velocity};
+use crate::slip::{LowSpeed, Slip, magnitude, wheel_centre_velocity};
 use crate::tyre::{SlipVelocity, TyreConditions, TyreModel};
 use crate::{CasterOffset, Friction, FrictionError, FrictionInput, FrictionOutput, WheelContact, WheelGeometry};
 
@@ -127,6 +127,9 @@ pub struct SlipFriction {
     distribution: WeightDistribution,
     /// `state_offsets[k]..state_offsets[k + 1]` are wheel k's states.
     state_offsets: Vec<usize>,
+    /// Wheels whose coefficients must be evaluated again in every pass of the
+    /// weight-transfer loop: static tyres whose `mu` depends on the load.
+    load_dependent: Vec<bool>,
 }
 
 impl SlipFriction {
@@ -147,7 +150,8 @@ impl SlipFriction {
             let len = wheel.tyre.as_dynamic().map_or(0, |d| d.state_len());
             state_offsets.push(state_offsets.last().copied().unwrap_or(0) + len);
         }
-        Ok(Self { wheels, params, distribution, state_offsets })
+        let load_dependent = wheels.iter().map(|w| w.tyre.as_dynamic().is_none() && w.tyre.depends_on_load()).collect();
+        Ok(Self { wheels, params, distribution, state_offsets, load_dependent })
     }
 
     /// The entries of the model's state that belong to wheel `wheel` (empty for a tyre
@@ -173,13 +177,13 @@ impl SlipFriction {
     }
 
     /// Tyre forces on every wheel for the loads already in `contacts`; returns their sums.
-    /// Wheels with dynamic tyres use the coefficients already in `contacts` (from
-    /// [`SlipFriction::dynamic_tyres`]); the others get theirs here.
+    /// Wheels whose coefficients do not depend on the load use those already in `contacts`
+    /// (from [`SlipFriction::load_free_coefficients`]); the others get theirs here.
     fn tyre_forces(&self, contacts: &mut [WheelContact]) -> (f64, f64) {
         let (mut sum_x, mut sum_y) = (0.0, 0.0);
-        for (wheel, contact) in self.wheels.iter().zip(contacts.iter_mut()) {
-            if wheel.tyre.as_dynamic().is_none() {
-                let conditions = TyreConditions { load: contact.load, speed: contact.u_wc.hypot(contact.v_wc) };
+        for ((wheel, contact), &again) in self.wheels.iter().zip(contacts.iter_mut()).zip(&self.load_dependent) {
+            if again {
+                let conditions = TyreConditions { load: contact.load, speed: magnitude(contact.u_wc, contact.v_wc) };
                 [contact.mu_x, contact.mu_y] =
                     self.combine(wheel.tyre.as_ref(), contact.slip_x, contact.slip_y, &conditions);
             }
@@ -207,6 +211,20 @@ impl SlipFriction {
         }
     }
 
+    /// Coefficients of the static tyres that do not depend on the load, into `contacts`:
+    /// they are fixed before the weight-transfer loop, whose passes then only rescale them.
+    fn load_free_coefficients(&self, contacts: &mut [WheelContact], weight: f64) {
+        let share = weight / self.wheels.len().max(1) as f64;
+        for ((wheel, contact), &dependent) in self.wheels.iter().zip(contacts.iter_mut()).zip(&self.load_dependent) {
+            if !dependent && wheel.tyre.as_dynamic().is_none() {
+                // The load is not read; the static share keeps the conditions physical.
+                let conditions = TyreConditions { load: share, speed: magnitude(contact.u_wc, contact.v_wc) };
+                [contact.mu_x, contact.mu_y] =
+                    self.combine(wheel.tyre.as_ref(), contact.slip_x, contact.slip_y, &conditions);
+            }
+        }
+    }
+
     /// `[mu_x, mu_y]` with the signs of the slips, by the configured [`CombinedSlip`] rule.
     fn combine(&self, tyre: &dyn TyreModel, slip_x: f64, slip_y: f64, conditions: &TyreConditions) -> [f64; 2] {
         let k_y = self.params.k_y;
@@ -216,14 +234,14 @@ impl SlipFriction {
             }
             CombinedSlip::Resultant | CombinedSlip::Model => {
                 // Equation (14) with signed slips: mu(S_res) S / S_res, continuous at S_res = 0.
-                let per_slip = tyre.mu_over_slip(slip_x.hypot(slip_y), conditions);
+                let per_slip = tyre.mu_over_slip(magnitude(slip_x, slip_y), conditions);
                 [per_slip * slip_x, k_y * per_slip * slip_y]
             }
             CombinedSlip::FrictionEllipse => {
                 let (mu_x, mu_y) = (tyre.mu(slip_x, conditions), tyre.mu(slip_y, conditions));
                 let peak = tyre.peak(conditions);
                 // With mu_y0 = k_y mu(S_y) on the semi-axis k_y mu_peak, k_y cancels in l.
-                let l = if peak > 0.0 { mu_x.hypot(mu_y) / peak } else { 0.0 };
+                let l = if peak > 0.0 { magnitude(mu_x, mu_y) / peak } else { 0.0 };
                 let scale = if l > 1.0 { 1.0 / l } else { 1.0 };
                 [scale * mu_x, scale * k_y * mu_y]
             }
@@ -362,15 +380,16 @@ impl Friction for SlipFriction {
         }
 
         self.dynamic_tyres(&mut out.wheels, state, state_derivative);
-
         let weight = input.supported_weight;
+        self.load_free_coefficients(&mut out.wheels, weight);
+
         let FrictionOutput { wheels: contacts, workspace: loads, .. } = out;
         let (status, iterations, converged) = self.solve_load_transfer(weight, contacts, loads);
         let (force_x, force_y) = contacts.iter().fold((0.0, 0.0), |(x, y), c| (x + c.force_x, y + c.force_y));
 
         let mut moment_z = 0.0;
         for (wheel, contact) in self.wheels.iter().zip(contacts.iter_mut()) {
-            let conditions = TyreConditions { load: contact.load, speed: contact.u_wc.hypot(contact.v_wc) };
+            let conditions = TyreConditions { load: contact.load, speed: magnitude(contact.u_wc, contact.v_wc) };
             let trail = self.params.caster.trail(
                 wheel.geometry.radius,
                 contact.load,

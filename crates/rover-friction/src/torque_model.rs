@@ -124,9 +124,11 @@ impl Friction for TorqueFriction {
         _state_derivative: &mut [f64],
         out: &mut FrictionOutput,
     ) {
-        let speed = input.u.hypot(input.v);
-        let beta = if speed > 0.0 { (input.v / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
-        let (sin_beta, cos_beta) = beta.sin_cos();
+        // beta = asin(v / V) (facts.md section 3) lies in [-pi/2, pi/2], so
+        // sin(beta) = v / V and cos(beta) = |u| / V, without the trigonometry.
+        let speed = crate::slip::magnitude(input.u, input.v);
+        let sin_beta = if speed > 0.0 { (input.v / speed).clamp(-1.0, 1.0) } else { 0.0 };
+        let cos_beta = if speed > 0.0 { (input.u.abs() / speed).min(1.0) } else { 1.0 };
         let share = input.supported_weight / self.wheels.len() as f64;
         let (mut total, mut moment) = (0.0, 0.0);
         for (((wheel, contact), &omega), &current) in

@@ -265,6 +265,23 @@ proptest! {
     }
 
     #[test]
+    fn a_model_declared_load_free_ignores_the_load(
+        spec in any_model(), s in slip(), sy in slip(), c in conditions(), other_load in 0.0..1e4f64,
+    ) {
+        // The slip model evaluates such a tyre once, before its weight-transfer loop, at a
+        // nominal load: that is exact only if the load never enters the curve. A model that
+        // reads the load must say so (and then is evaluated in every pass).
+        let tyre = build(&spec);
+        prop_assume!(!tyre.depends_on_load());
+        let moved = TyreConditions { load: other_load, ..c };
+        prop_assert!(tyre.mu(s, &c).to_bits() == tyre.mu(s, &moved).to_bits(), "{spec:?} at {s}");
+        if let Some(combined) = tyre.as_combined() {
+            let bits = |mu: [f64; 2]| mu.map(f64::to_bits);
+            prop_assert!(bits(combined.mu_combined(s, sy, &c)) == bits(combined.mu_combined(s, sy, &moved)), "{spec:?}");
+        }
+    }
+
+    #[test]
     fn native_combined_forces_stay_in_the_friction_circle(
         spec in prop_oneof![dugoff().prop_map(TyreSpec::Dugoff), brush().prop_map(TyreSpec::Brush)],
         sx in slip(), sy in slip(), c in conditions(),

@@ -38,6 +38,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let name = args.get(1).map_or("straight-line", String::as_str);
     let dir = std::path::PathBuf::from(args.get(2).map_or("docs/figures", String::as_str));
+    // Optional: only the methods whose label contains this (a quick look; files are still written).
+    let only = args.get(3).cloned().unwrap_or_default();
     std::fs::create_dir_all(&dir)?;
     let scenario = builtin(name)?;
     let reference_config = IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(
@@ -55,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             [1e-3, 1e-4, 1e-5, 1e-6, 1e-7].map(|r| IntegratorConfig::Dopri5(tol(r))).to_vec(),
         ),
     ];
-    for age in [1, 5, 20] {
+    for age in [1, 5, 20, 50] {
         methods.push((
             format!("Rosenbrock 2(3), Jacobian age {age}"),
             [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]
@@ -69,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .x_label("cost: right-hand-side evaluations (log10)")
         .y_label("error (log10): max(position m, velocity m/s)")
         .legend(Legend::UpperRight);
-    for (label, configs) in methods {
+    for (label, configs) in methods.into_iter().filter(|(label, _)| label.contains(&only)) {
         let (mut xs, mut ys) = (Vec::new(), Vec::new());
         for config in configs {
             let mut times = Vec::new();

@@ -26,11 +26,20 @@ fn rhs(c: &mut Criterion) {
     let mut group = c.benchmark_group("rhs");
     for kind in FrictionKind::BOTH {
         let mut sim = cruising(kind, None);
+        // Two states a hair apart, alternated: the rover reuses an evaluation at the same
+        // state, which would time a copy instead of the model.
         let state = sim.state().to_vec();
-        let mut derivative = vec![0.0; state.len()];
+        let mut other = state.clone();
+        other[rover_sim::rover::index::U] *= 1.0 + 1e-12;
+        let states = [state, other];
+        let mut derivative = vec![0.0; states[0].len()];
         let rover = sim.rover_mut();
+        let mut k = 0;
         group.bench_function(kind.name(), |b| {
-            b.iter(|| rover.rhs(0.0, black_box(&state), black_box(&mut derivative)).unwrap());
+            b.iter(|| {
+                k ^= 1;
+                rover.rhs(0.0, black_box(&states[k]), black_box(&mut derivative)).unwrap();
+            });
         });
     }
     group.finish();

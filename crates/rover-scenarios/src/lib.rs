@@ -30,7 +30,7 @@ mod tyres;
 use std::fs;
 use std::path::Path;
 
-pub use build::{FrictionKind, Prepared, prepare};
+pub use build::{Driver, FrictionKind, Prepared, prepare};
 pub use builtin::{
     BUILTIN_NAMES, builtin, serpentine_2d, serpentine_3d, serpentine_waypoints, slope_sweep, straight_line,
 };

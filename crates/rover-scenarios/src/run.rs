@@ -82,7 +82,8 @@ pub struct RunSummary {
     pub integrator_steps: u64,
     /// Integrator steps rejected.
     pub rejected_steps: u64,
-    /// Right-hand-side evaluations.
+    /// Right-hand-side evaluations of the rover model, Jacobians and output included (a
+    /// repeated state under unchanged inputs reuses the last one and is not counted).
     pub rhs_evals: u64,
     /// True if the run reached its end (and, for closed-loop runs, its last waypoint).
     pub completed: bool,
@@ -250,7 +251,7 @@ pub fn run_prepared(
         steps: (sim.time() / sim.control_period()).round() as u64,
         integrator_steps: stats.steps,
         rejected_steps: stats.rejected,
-        rhs_evals: stats.rhs_evals,
+        rhs_evals: sim.rover().evaluations(),
         completed: failure.is_none(),
         failure,
         waypoints_reached,

@@ -2,7 +2,8 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 use rover_actuator::Actuator;
-use rover_dynamics::{Damping, FlatTerrain, RigidBody, STANDARD_GRAVITY, Terrain, frames, gravity_restoring};
+use rover_dynamics::frames::PITCH_SINGULARITY_MARGIN;
+use rover_dynamics::{Damping, FlatTerrain, RigidBody, STANDARD_GRAVITY, Terrain, gravity_restoring_trig};
 use rover_friction::{Friction, FrictionInput, FrictionOutput, WheelGeometry};
 
 use crate::SimError;
@@ -158,6 +159,8 @@ impl RoverBuilder {
             motor_current: vec![0.0; n],
             contact: FrictionOutput::with_wheels(n),
             scratch: vec![0.0; dim],
+            last: LastEvaluation { valid: false, state: vec![0.0; dim], derivative: vec![0.0; dim] },
+            evaluations: 0,
         })
     }
 }
@@ -186,6 +189,28 @@ pub struct Rover {
     motor_current: Vec<f64>,
     contact: FrictionOutput,
     scratch: Vec<f64>,
+    last: LastEvaluation,
+    evaluations: u64,
+}
+
+/// The last successful right-hand-side evaluation, reused when the same state comes again
+/// under the same inputs. That happens every control period: an integrator's first stage
+/// is the state its previous step ended on (open loop, the voltages unchanged), and the
+/// output snapshot evaluates the contact at the state the integrator just evaluated.
+/// The rover is autonomous (`f` does not depend on `t`), so the time is not part of the key.
+#[derive(Debug)]
+struct LastEvaluation {
+    /// False until an evaluation succeeds, and after an input changes.
+    valid: bool,
+    state: Vec<f64>,
+    derivative: Vec<f64>,
+}
+
+impl LastEvaluation {
+    /// True when `state` is bit for bit the stored one.
+    fn matches(&self, state: &[f64]) -> bool {
+        self.valid && self.state.iter().zip(state).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
 }
 
 /// The Earth-fixed pose and body velocity the terrain constraint implies for a state.
@@ -248,6 +273,9 @@ impl Rover {
         }
         for &v in voltages {
             check("voltage", v, "finite", |_| true)?;
+        }
+        if self.voltages.iter().zip(voltages).any(|(a, b)| a.to_bits() != b.to_bits()) {
+            self.last.valid = false;
         }
         self.voltages.copy_from_slice(voltages);
         Ok(())
@@ -335,6 +363,13 @@ impl Rover {
         result.map(|()| &self.contact)
     }
 
+    /// Right-hand-side evaluations computed so far, for cost accounting: calls answered
+    /// from the last evaluation at the same state and inputs are not counted.
+    #[must_use]
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
     /// Motor current of each wheel in the last evaluation (A).
     #[must_use]
     pub fn motor_currents(&self) -> &[f64] {
@@ -373,11 +408,18 @@ impl OdeSystem for Rover {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
+        if self.last.matches(x) {
+            dx.copy_from_slice(&self.last.derivative);
+            return Ok(());
+        }
+        // Until this evaluation succeeds, `contact` no longer describes the stored state.
+        self.last.valid = false;
+        self.evaluations += 1;
         let (psi, u, v, r) = (x[index::PSI], x[index::U], x[index::V], x[index::R]);
-        let attitude = self.terrain.attitude(x[index::X], x[index::Y], psi);
-        let (phi, theta) = (attitude.phi, attitude.theta);
-        let rates = frames::angular_rate_transform(phi, theta)
-            .map_err(|_| SimError::PitchLimit { time: t, theta_deg: theta.to_degrees() })?;
+        let trig = self.terrain.euler_trig(x[index::X], x[index::Y], psi);
+        if trig.cos_theta.is_nan() || trig.cos_theta.abs() < PITCH_SINGULARITY_MARGIN {
+            return Err(SimError::PitchLimit { time: t, theta_deg: trig.theta().to_degrees() });
+        }
 
         let mut power = 0.0;
         for (k, (wheel, &offset)) in self.wheels.iter().zip(&self.actuator_offsets).enumerate() {
@@ -392,7 +434,7 @@ impl OdeSystem for Rover {
             u,
             v,
             r,
-            supported_weight: m * self.gravity * theta.cos() * phi.cos(),
+            supported_weight: m * self.gravity * trig.cos_theta * trig.cos_phi,
             wheel_speed: &self.wheel_speed,
             motor_current: &self.motor_current,
         };
@@ -403,16 +445,17 @@ impl OdeSystem for Rover {
         let nu = Vector6::new(u, v, 0.0, 0.0, 0.0, r);
         let tau = Vector6::new(self.contact.force_x, self.contact.force_y, 0.0, 0.0, 0.0, self.contact.moment_z);
         let rhs = tau
-            - self.body.coriolis_matrix(&nu) * nu
+            - self.body.coriolis_force(&nu)
             - self.damping.force(&nu)
-            - gravity_restoring(m, self.gravity, phi, theta);
+            - gravity_restoring_trig(m, self.gravity, &trig);
         let nu_dot = self.free_mass_inverse * Vector3::new(rhs[FREE[0]], rhs[FREE[1]], rhs[FREE[2]]);
 
-        // eta_dot = J(eta) nu: J1 for the position, the third row of J2 for the yaw.
-        let velocity = frames::rotation_body_to_earth(phi, theta, psi) * Vector3::new(u, v, 0.0);
-        dx[index::X] = velocity.x;
-        dx[index::Y] = velocity.y;
-        dx[index::PSI] = (rates * Vector3::new(0.0, 0.0, r)).z;
+        // eta_dot = J(eta) nu with nu = (u, v, 0, 0, 0, r): the first two columns of J1 for
+        // the position, the (3, 3) entry of J2, cos(phi) / cos(theta), for the yaw.
+        let j1 = trig.rotation_body_to_earth();
+        dx[index::X] = j1[(0, 0)] * u + j1[(0, 1)] * v;
+        dx[index::Y] = j1[(1, 0)] * u + j1[(1, 1)] * v;
+        dx[index::PSI] = trig.cos_phi / trig.cos_theta * r;
         dx[index::U] = nu_dot.x;
         dx[index::V] = nu_dot.y;
         dx[index::R] = nu_dot.z;
@@ -423,6 +466,9 @@ impl OdeSystem for Rover {
             let load = self.contact.wheels[k].load_torque;
             wheel.motor.derivatives(&x[offset..offset + len], self.voltages[k], load, &mut dx[offset..offset + len]);
         }
+        self.last.state.copy_from_slice(x);
+        self.last.derivative.copy_from_slice(dx);
+        self.last.valid = true;
         Ok(())
     }
 }

@@ -156,3 +156,40 @@ fn builder_rejects_mismatched_parts() {
         .unwrap_err();
     assert!(err.to_string().contains("wheel"), "{err}");
 }
+
+#[test]
+fn a_reused_evaluation_is_the_fresh_one() {
+    // The rover keeps its last evaluation and returns it when the same state comes again;
+    // that must be invisible: the same derivative and contact as a rover that never saw
+    // the state, and a change of voltage must take effect at once.
+    use rover_sim::OdeSystem;
+    let mut sim = simulation(rover(slip_friction(&layout()), None), stiff());
+    run_for(&mut sim, &[6.0, 6.0, 4.0, 4.0], 1.0);
+    let state = sim.state().to_vec();
+    let mut moved = state.clone();
+    moved[index::U] += 1e-3;
+    let fresh = |voltages: &[f64], at: &[f64]| {
+        let mut other = rover(slip_friction(&layout()), None);
+        other.set_voltages(voltages).unwrap();
+        let mut dx = vec![0.0; at.len()];
+        other.rhs(0.0, at, &mut dx).unwrap();
+        (dx, other.contact(0.0, at).unwrap().force_x)
+    };
+    let rover = sim.rover_mut();
+    let mut dx = vec![0.0; state.len()];
+    for (voltages, at) in
+        [([6.0, 6.0, 4.0, 4.0], &state), ([6.0, 6.0, 4.0, 4.0], &moved), ([6.0, 6.0, 4.0, 4.0], &state)]
+    {
+        rover.set_voltages(&voltages).unwrap();
+        rover.rhs(0.0, at, &mut dx).unwrap();
+        rover.rhs(1.0, at, &mut dx).unwrap(); // again: reused
+        let force = rover.contact(0.0, at).unwrap().force_x;
+        assert_eq!((dx.clone(), force), fresh(&voltages, at));
+    }
+    // Same state, new voltages: the motors' derivatives must change.
+    let before = dx.clone();
+    rover.set_voltages(&[2.0; 4]).unwrap();
+    rover.rhs(0.0, &state, &mut dx).unwrap();
+    assert_ne!(before, dx);
+    assert_eq!((dx, rover.contact(0.0, &state).unwrap().force_x), fresh(&[2.0; 4], &state));
+}

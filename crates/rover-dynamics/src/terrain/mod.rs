@@ -14,6 +14,8 @@ use std::fmt::Debug;
 
 use nalgebra::Vector3;
 
+use crate::frames::EulerTrig;
+
 pub use flat::FlatTerrain;
 pub use height_map::HeightMap;
 pub use inclined::InclinedPlane;
@@ -49,5 +51,20 @@ pub trait Terrain: Send + Sync + Debug {
         let dx = cpsi * down.x + spsi * down.y;
         let dy = -spsi * down.x + cpsi * down.y;
         TerrainAttitude { phi: (-dy).clamp(-1.0, 1.0).asin(), theta: dx.atan2(down.z), ground_z: -self.height(x, y) }
+    }
+
+    /// The sines and cosines of the attitude [`Terrain::attitude`] gives at `(x, y)` with
+    /// yaw `psi`, without its inverse trigonometry: with `d'` as there,
+    /// `sin(phi) = -d'_y`, `cos(phi) = sqrt(d'_x^2 + d'_z^2)` (`phi` from `asin`, so
+    /// `cos(phi) >= 0`) and `(sin(theta), cos(theta)) = (d'_x, d'_z) / cos(phi)`.
+    fn euler_trig(&self, x: f64, y: f64, psi: f64) -> EulerTrig {
+        let down = -self.up_normal(x, y);
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        let dx = cos_psi * down.x + sin_psi * down.y;
+        let dy = -sin_psi * down.x + cos_psi * down.y;
+        let cos_phi = (dx * dx + down.z * down.z).sqrt();
+        // A vertical wall (cos(phi) = 0) has no pitch: atan2(0, 0) = 0 in `attitude`.
+        let (sin_theta, cos_theta) = if cos_phi > 0.0 { (dx / cos_phi, down.z / cos_phi) } else { (0.0, 1.0) };
+        EulerTrig { sin_phi: (-dy).clamp(-1.0, 1.0), cos_phi, sin_theta, cos_theta, sin_psi, cos_psi }
     }
 }

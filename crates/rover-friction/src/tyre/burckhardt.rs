@@ -161,6 +161,11 @@ impl TyreModel for Burckhardt {
         "burckhardt"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     #[inline]
     fn mu(&self, slip: f64, conditions: &TyreConditions) -> f64 {
         odd(slip, |s| self.positive_branch(s, conditions.speed))

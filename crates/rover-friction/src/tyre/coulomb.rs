@@ -60,6 +60,11 @@ impl TyreModel for Coulomb {
         "coulomb"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
         self.params.mu * (slip / self.params.s_reg).tanh()

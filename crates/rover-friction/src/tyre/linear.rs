@@ -57,6 +57,11 @@ impl TyreModel for LinearSaturated {
         "linear"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
         (self.params.slope * slip).clamp(-self.params.mu_max, self.params.mu_max)

@@ -135,6 +135,11 @@ impl TyreModel for LuGre {
         "lugre"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     fn mu(&self, slip: f64, conditions: &TyreConditions) -> f64 {
         let LuGreParams { sigma0_x, sigma2_x, .. } = self.params;
         let speed = conditions.speed.abs();

@@ -132,6 +132,11 @@ impl TyreModel for MagicFormula {
         "magic-formula"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     /// The formula with the branch-free `atan` and `sin` of `fast_math.rs` (within 2 and
     /// 4 ulps of libm), so that [`TyreModel::mu_batch`], which the compiler vectorises,
     /// gives exactly the same values.

@@ -108,6 +108,15 @@ pub trait TyreModel: Send + Sync + Debug {
         }
     }
 
+    /// Whether `mu` (and [`CombinedTyre::mu_combined`]) depend on
+    /// [`TyreConditions::load`]. The slip model evaluates a load-independent tyre once per
+    /// evaluation instead of once per pass of its weight-transfer loop. The default, `true`,
+    /// is always correct; a model returns `false` only when the load never enters its
+    /// formula (a property test checks this for every model here).
+    fn depends_on_load(&self) -> bool {
+        true
+    }
+
     /// The model's parameters as (name, value) pairs, for printing. Names are the
     /// keys of the scenario file; derived values end in ` (derived)`.
     fn parameters(&self) -> Vec<(&'static str, f64)>;

@@ -108,6 +108,11 @@ impl TyreModel for PaperPacejka {
         "pacejka-paper"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     /// Equation (12), with the branch-free `atan` and `sin` of `fast_math.rs` (within 2
     /// and 4 ulps of libm), so that [`TyreModel::mu_batch`], which the compiler
     /// vectorises, gives exactly the same values.

@@ -94,6 +94,11 @@ impl TyreModel for TmEasy {
         "tmeasy"
     }
 
+    /// The load never enters the formula.
+    fn depends_on_load(&self) -> bool {
+        false
+    }
+
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
         odd(slip, |s| self.positive_branch(s))

@@ -3,11 +3,15 @@
 
 /// Factorises `a` in place; `pivots[i]` records the row swapped into row `i`.
 /// Returns false if the matrix is singular to working precision.
+///
+/// Rows are handled as slices (no per-element bounds checks); the arithmetic and its
+/// order are those of the textbook triple loop.
 pub(crate) fn factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
+    let a = &mut a[..n * n];
     for col in 0..n {
         let (mut best, mut best_abs) = (col, a[col * n + col].abs());
-        for row in col + 1..n {
-            let v = a[row * n + col].abs();
+        for (row, values) in a.chunks_exact(n).enumerate().skip(col + 1) {
+            let v = values[col].abs();
             if v > best_abs {
                 best = row;
                 best_abs = v;
@@ -18,17 +22,19 @@ pub(crate) fn factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
         }
         pivots[col] = best;
         if best != col {
-            for j in 0..n {
-                a.swap(col * n + j, best * n + j);
-            }
+            let (top, bottom) = a.split_at_mut(best * n);
+            top[col * n..(col + 1) * n].swap_with_slice(&mut bottom[..n]);
         }
-        let inv = 1.0 / a[col * n + col];
-        for row in col + 1..n {
-            let factor = a[row * n + col] * inv;
-            a[row * n + col] = factor;
+        let (upper, lower) = a.split_at_mut((col + 1) * n);
+        let pivot_row = &upper[col * n + col..];
+        let inv = 1.0 / pivot_row[0];
+        for row in lower.chunks_exact_mut(n) {
+            let row = &mut row[col..];
+            let factor = row[0] * inv;
+            row[0] = factor;
             if factor != 0.0 {
-                for j in col + 1..n {
-                    a[row * n + j] -= factor * a[col * n + j];
+                for (x, &p) in row[1..].iter_mut().zip(&pivot_row[1..]) {
+                    *x -= factor * p;
                 }
             }
         }
@@ -38,22 +44,25 @@ pub(crate) fn factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
 
 /// Solves `A x = b` in place using the factors from [`factor`].
 pub(crate) fn solve(a: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
-    for i in 0..n {
-        b.swap(i, pivots[i]);
+    let b = &mut b[..n];
+    for (i, &p) in pivots[..n].iter().enumerate() {
+        b.swap(i, p);
     }
-    for i in 0..n {
-        let mut sum = b[i];
-        for j in 0..i {
-            sum -= a[i * n + j] * b[j];
+    for (i, row) in a.chunks_exact(n).enumerate().take(n) {
+        let (done, rest) = b.split_at_mut(i);
+        let mut sum = rest[0];
+        for (x, y) in row[..i].iter().zip(done.iter()) {
+            sum -= x * y;
         }
-        b[i] = sum;
+        rest[0] = sum;
     }
-    for i in (0..n).rev() {
-        let mut sum = b[i];
-        for j in i + 1..n {
-            sum -= a[i * n + j] * b[j];
+    for (i, row) in a.chunks_exact(n).enumerate().take(n).rev() {
+        let (head, later) = b.split_at_mut(i + 1);
+        let mut sum = head[i];
+        for (x, y) in row[i + 1..].iter().zip(later.iter()) {
+            sum -= x * y;
         }
-        b[i] = sum / a[i * n + i];
+        head[i] = sum / row[i];
     }
 }
 
@@ -73,6 +82,27 @@ mod tests {
         solve(&a, 3, &pivots, &mut b);
         for (x, t) in b.iter().zip(x_true) {
             assert!((x - t).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn solves_a_rover_sized_system() {
+        // 15 x 15, the rover's state size, with entries spread over orders of magnitude
+        // and zeros on the diagonal, so that pivoting is exercised on every column.
+        let n = 15;
+        let a: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                if i == j { 0.0 } else { ((k * 7919 % 211) as f64 - 105.0) * 10f64.powi((k % 5) as i32 - 2) }
+            })
+            .collect();
+        let x_true: Vec<f64> = (0..n).map(|i| (i as f64 - 7.0) / 3.0).collect();
+        let mut b: Vec<f64> = (0..n).map(|i| (0..n).map(|j| a[i * n + j] * x_true[j]).sum()).collect();
+        let (mut factors, mut pivots) = (a.clone(), vec![0; n]);
+        assert!(factor(&mut factors, n, &mut pivots));
+        solve(&factors, n, &pivots, &mut b);
+        for (x, t) in b.iter().zip(&x_true) {
+            assert!((x - t).abs() < 1e-9, "{x} vs {t}");
         }
     }
 

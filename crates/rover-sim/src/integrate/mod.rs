@@ -113,8 +113,15 @@ impl Tolerances {
     }
 }
 
+/// Relative tolerance of the default stiff integrator: the loosest of the work-precision
+/// study (docs/performance.md) that keeps every benchmark scenario within issue 6's
+/// accuracy rule (1 mm, 1 mm/s) with a margin of at least 4.
+pub const STIFF_RTOL: f64 = 1e-4;
+/// Absolute tolerance of the default stiff integrator (state units).
+pub const STIFF_ATOL: f64 = 1e-6;
+
 /// Jacobian reuse of the default stiff integrator (accepted steps per refresh).
-pub const STIFF_JACOBIAN_AGE: u32 = 20;
+pub const STIFF_JACOBIAN_AGE: u32 = 50;
 
 /// Which integrator to use, as data.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -170,7 +177,7 @@ impl IntegratorConfig {
     #[must_use]
     pub fn stiff_default() -> Self {
         Self::Rosenbrock23(RosenbrockSettings::new(
-            Tolerances { rtol: 1e-5, atol: 1e-7, ..Tolerances::default() },
+            Tolerances { rtol: STIFF_RTOL, atol: STIFF_ATOL, ..Tolerances::default() },
             STIFF_JACOBIAN_AGE,
         ))
     }

@@ -40,6 +40,15 @@ pub struct Rosenbrock23 {
 }
 
 const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
+/// A factorised `W = I - h' d J` also serves steps `h` in `[W_REUSE * h', h']`: for a
+/// W-method that is the exact formula with the approximation `(h' / h) J` of the
+/// Jacobian, so the order holds, and the larger `h'` damps the stiff modes more, not
+/// less. It saves refactorising for the step that is shortened to end on a control
+/// instant, and for the rounding of the period.
+const W_REUSE: f64 = 0.5;
+/// Step growth below this factor is not taken, so that `W` can be reused (as in Hairer
+/// and Wanner's RADAU5, which keeps `h` for growth factors in `[1, 1.2]`).
+const GROWTH_HYSTERESIS: f64 = 1.2;
 const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
 
 impl Rosenbrock23 {
@@ -144,10 +153,10 @@ impl Integrator for Rosenbrock23 {
                 self.factored_step = f64::NAN;
             }
             let (step, last) = clip_step(time, h, end);
-            // W = I - h d J, factorised again only when h or J changed.
-            #[allow(clippy::float_cmp)]
-            let same_w = step == self.factored_step;
-            if !same_w {
+            // W = I - h d J, factorised again only when J changed or h left the reuse band.
+            let ratio = step / self.factored_step;
+            let reuse_w = (W_REUSE..=1.0 + 1e-12).contains(&ratio);
+            if !reuse_w {
                 for i in 0..n {
                     for j in 0..n {
                         self.w[i * n + j] = f64::from(u8::from(i == j)) - step * D * self.jacobian[i * n + j];
@@ -193,7 +202,9 @@ impl Integrator for Rosenbrock23 {
                 time = if last { end } else { time + step };
                 stats.steps += 1;
                 self.jacobian_age += 1;
-                if !last || factor < 1.0 {
+                if factor < 1.0 {
+                    h = step * factor;
+                } else if !last && factor > GROWTH_HYSTERESIS {
                     h = (step * factor).min(tol.max_step);
                 }
             } else {
