@@ -28,7 +28,8 @@
 //!
 //! Writing the balance with the tyre forces makes the algebraic loop explicit:
 //! loads depend on the tyre forces, which depend on the loads. The slip model
-//! solves it by fixed-point iteration.
+//! solves it (see `SlipFriction`): in closed form while no wheel lifts off and the
+//! tyre coefficients do not depend on the load, otherwise by Newton's method.
 
 use serde::{Deserialize, Serialize};
 
@@ -62,6 +63,8 @@ pub struct WeightDistribution {
     moments_inverse: [[f64; 3]; 3],
     xs: Vec<f64>,
     ys: Vec<f64>,
+    /// Each wheel's share while nothing clamps, `a + b t_x + c t_y + d t_x t_y`.
+    shares: Vec<[f64; 4]>,
 }
 
 /// Result of a load distribution.
@@ -98,11 +101,13 @@ impl WeightDistribution {
             moments_inverse: [[0.0; 3]; 3],
             xs,
             ys,
+            shares: Vec::new(),
         };
         match model {
             LoadModel::Product => out.prepare_product(wheels)?,
             LoadModel::Compliant => out.prepare_compliant()?,
         }
+        out.shares = out.share_polynomials();
         Ok(out)
     }
 
@@ -171,6 +176,51 @@ impl WeightDistribution {
             reason: "the compliant load model needs wheels that are not all on one line".into(),
         })?;
         Ok(())
+    }
+
+    /// Each wheel's share of the weight as a polynomial in the targets
+    /// `t = (t_x, t_y) = -h (sum F_x, sum F_y) / W` of the pitch and roll balances:
+    /// `N_i / W = a + b t_x + c t_y + d t_x t_y`, exact while no share clamps (no wheel
+    /// lifts off). Bilinear for the product form, linear (`d = 0`) for the compliant one.
+    /// [`WeightDistribution::distribute`] remains the definition; this lets the slip model
+    /// solve the weight-transfer balance without passes over the wheels.
+    #[must_use]
+    pub fn share_polynomials_unclamped(&self) -> &[[f64; 4]] {
+        &self.shares
+    }
+
+    fn share_polynomials(&self) -> Vec<[f64; 4]> {
+        match self.model {
+            LoadModel::Product => {
+                let n_axles = self.axle_x.len() as f64;
+                let mean_x = self.axle_x.iter().sum::<f64>() / n_axles;
+                let spread_x = self.axle_x.iter().map(|x| (x - mean_x).powi(2)).sum::<f64>();
+                let [y_left, y_right] = self.side_y;
+                // k_right = r0 + r1 t_y; k_axle = p + q t_x.
+                let (r0, r1) = (-y_left / (y_right - y_left), 1.0 / (y_right - y_left));
+                self.axle_of_wheel
+                    .iter()
+                    .zip(&self.left_of_wheel)
+                    .map(|(&axle, &left)| {
+                        let q = (self.axle_x[axle] - mean_x) / spread_x;
+                        let p = 1.0 / n_axles - q * mean_x;
+                        let (s, u) = if left { (1.0 - r0, -r1) } else { (r0, r1) };
+                        [p * s, q * s, p * u, q * u]
+                    })
+                    .collect()
+            }
+            LoadModel::Compliant => {
+                let m = &self.moments_inverse;
+                self.xs
+                    .iter()
+                    .zip(&self.ys)
+                    .map(|(&x, &y)| {
+                        let c = |k: usize| m[0][k] + m[1][k] * x + m[2][k] * y;
+                        [c(0), c(1), c(2), 0.0]
+                    })
+                    .collect()
+            }
+        }
     }
 
     /// Distributes the supported weight `weight` (N) over the wheels, given the sums of

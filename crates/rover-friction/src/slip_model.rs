@@ -280,6 +280,9 @@ impl SlipFriction {
         loads: &mut [f64],
     ) -> (LoadStatus, u32, bool) {
         let tolerance = self.params.load_tolerance * weight.abs();
+        if let Some(solution) = self.solve_load_transfer_unclamped(weight, contacts, loads, tolerance) {
+            return solution;
+        }
         let delta = 1e-6 * weight.abs().max(f64::MIN_POSITIVE);
         let residual = |f: [f64; 2], s: [f64; 2]| [f[0] - s[0], f[1] - s[1]];
         let norm = |g: [f64; 2]| g[0].abs().max(g[1].abs());
@@ -327,6 +330,68 @@ impl SlipFriction {
         // loads are physical (non-negative, summing to the weight) and its forces match them.
         let converged = norm(residual(forces, sums)) <= tolerance;
         (status, evaluations, converged)
+    }
+}
+
+impl SlipFriction {
+    /// The weight-transfer balance when every coefficient is already fixed (no tyre depends
+    /// on the load) and no wheel lifts off: with `m_i = (mu_x, -mu_y)` per unit load and
+    /// the shares `N_i / W = a_i + b_i t_x + c_i t_y + d_i t_x t_y`
+    /// ([`WeightDistribution::share_polynomials_unclamped`]), the balance
+    /// `t = -h sum(m_i N_i) / W` is two bilinear equations in `t`, solved by Newton's
+    /// method with the exact 2 x 2 Jacobian, with no pass over the wheels. One pass of the
+    /// map at the solution then gives the loads and forces, and confirms it: `None` (the
+    /// general solver takes over) if a wheel lifts off, the iteration fails, or the
+    /// residual exceeds the tolerance.
+    fn solve_load_transfer_unclamped(
+        &self,
+        weight: f64,
+        contacts: &mut [WheelContact],
+        loads: &mut [f64],
+        tolerance: f64,
+    ) -> Option<(LoadStatus, u32, bool)> {
+        if weight <= 0.0 || self.load_dependent.iter().any(|&d| d) {
+            return None;
+        }
+        let h = self.distribution.cog_height();
+        // sum(m_i N_i) / W = A + B t_x + C t_y + D t_x t_y, each a 2-vector.
+        let mut sums = [[0.0; 2]; 4];
+        for (contact, share) in contacts.iter().zip(self.distribution.share_polynomials_unclamped()) {
+            let m = [contact.mu_x, -contact.mu_y];
+            for (sum, &coefficient) in sums.iter_mut().zip(share) {
+                sum[0] += m[0] * coefficient;
+                sum[1] += m[1] * coefficient;
+            }
+        }
+        let [a, b, c, d] = sums;
+        let mut t = [0.0_f64; 2];
+        let mut converged = false;
+        for _ in 0..20 {
+            // H(t) = t + h (A + B t_x + C t_y + D t_x t_y) = 0.
+            let r: [f64; 2] =
+                std::array::from_fn(|k| t[k] + h * (a[k] + b[k] * t[0] + c[k] * t[1] + d[k] * t[0] * t[1]));
+            let j = [
+                [1.0 + h * (b[0] + d[0] * t[1]), h * (c[0] + d[0] * t[0])],
+                [h * (b[1] + d[1] * t[1]), 1.0 + h * (c[1] + d[1] * t[0])],
+            ];
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if det.is_nan() || det.abs() <= 1e-12 {
+                return None;
+            }
+            let step = [(r[0] * j[1][1] - r[1] * j[0][1]) / det, (r[1] * j[0][0] - r[0] * j[1][0]) / det];
+            t = [t[0] - step[0], t[1] - step[1]];
+            if step[0].abs().max(step[1].abs()) <= 1e-15 * (1.0 + t[0].abs().max(t[1].abs())) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return None;
+        }
+        let sums = [-weight * t[0] / h, -weight * t[1] / h];
+        let (forces, status) = self.load_map(weight, sums, contacts, loads);
+        let residual = (forces[0] - sums[0]).abs().max((forces[1] - sums[1]).abs());
+        (!status.lift_off && residual <= tolerance).then_some((status, 1, true))
     }
 }
 

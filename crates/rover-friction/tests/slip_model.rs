@@ -393,3 +393,52 @@ fn invalid_slip_model_parameters_are_named() {
     let caster = SlipModelParams { caster: CasterOffset::Constant { trail: -0.01 }, ..SlipModelParams::default() };
     assert!(caster.validate().unwrap_err().to_string().contains("caster.trail"));
 }
+
+/// The paper's Pacejka, declared load-dependent: the slip model then solves the weight
+/// transfer by its general Newton iteration, one tyre pass per evaluation of the map.
+#[derive(Debug)]
+struct DeclaredLoadDependent(PaperPacejka);
+
+impl TyreModel for DeclaredLoadDependent {
+    fn name(&self) -> &'static str {
+        "pacejka-paper, declared load-dependent"
+    }
+    fn mu(&self, slip: f64, conditions: &TyreConditions) -> f64 {
+        self.0.mu(slip, conditions)
+    }
+    fn peak(&self, conditions: &TyreConditions) -> f64 {
+        self.0.peak(conditions)
+    }
+    fn slope_at_zero(&self, conditions: &TyreConditions) -> f64 {
+        self.0.slope_at_zero(conditions)
+    }
+    fn parameters(&self) -> Vec<(&'static str, f64)> {
+        self.0.parameters()
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn closed_form_weight_transfer_is_the_newton_solution(s in state(), compliant: bool) {
+        // With load-free tyres the balance is solved in closed form (two bilinear equations)
+        // and confirmed by one pass of the map; it must be the solution the general
+        // iteration finds, and it must be the path taken whenever no wheel lifts off.
+        let load_model = if compliant { LoadModel::Compliant } else { LoadModel::Product };
+        let params = SlipModelParams { load_model, ..SlipModelParams::default() };
+        let fast = evaluate(&model_with(params), &s);
+        let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Box::new(DeclaredLoadDependent(tyre())) });
+        let general = evaluate(&SlipFriction::new(wheels.into(), params).unwrap(), &s);
+        prop_assert!(fast.load_converged && general.load_converged);
+        if !fast.lift_off {
+            prop_assert_eq!(fast.load_iterations, 1);
+        }
+        for (a, b) in fast.wheels.iter().zip(&general.wheels) {
+            prop_assert!((a.load - b.load).abs() <= 1e-9 * s.weight, "{} vs {}", a.load, b.load);
+            prop_assert!((a.force_x - b.force_x).abs() <= 1e-9 * s.weight);
+            prop_assert!((a.force_y - b.force_y).abs() <= 1e-9 * s.weight);
+        }
+        prop_assert!((fast.moment_z - general.moment_z).abs() <= 1e-9 * s.weight);
+    }
+}

@@ -62,7 +62,15 @@ proptest! {
         let total: f64 = f.iter().sum();
         let speed = u.hypot(v);
         let beta = if speed > 0.0 { (v / speed).asin() } else { 0.0 };
-        prop_assert!(close(out.force_x, total * beta.cos() - 4.6358 * u), "X {}", out.force_x);
+        // The model takes cos(beta) = |u| / V, the same value as the reference's
+        // cos(asin(v / V)) but without its loss of digits near beta = +-90 degrees, where
+        // an error eps in v / V becomes eps / cos(beta) in the cosine.
+        let conditioning = 4.0 * f64::EPSILON * total.abs() / beta.cos().abs().max(f64::MIN_POSITIVE);
+        let expected_x = total * beta.cos() - 4.6358 * u;
+        prop_assert!(
+            (out.force_x - expected_x).abs() <= 1e-12 * (1.0 + expected_x.abs()) + conditioning,
+            "X {} vs {expected_x}", out.force_x
+        );
         prop_assert!(close(out.force_y, total * beta.sin() - 21.0719 * v), "Y {}", out.force_y);
         let yaw = (f[0] + f[1] - f[2] - f[3]) * HALF_TRACK - 0.4722 * r;
         prop_assert!(close(out.moment_z, yaw), "N {} vs {yaw}", out.moment_z);
@@ -70,7 +78,7 @@ proptest! {
             // The motors turn freely: the ground puts no torque back on them.
             prop_assert!(contact.load_torque.abs() <= 0.0);
             prop_assert!(contact.aligning_moment.abs() <= 0.0);
-            prop_assert!(close(contact.force_x, f[i] * beta.cos()));
+            prop_assert!((contact.force_x - f[i] * beta.cos()).abs() <= 1e-12 * (1.0 + f[i].abs()) + conditioning);
             prop_assert!(close(contact.force_y, f[i] * beta.sin()));
             prop_assert!(close(contact.load, W / 4.0));
             // Kinematics are reported for comparison with the slip model.
