@@ -25,7 +25,12 @@ fn a_flat_height_map_runs_exactly_like_flat_ground() {
     scenario.environment.terrain = map(&file);
     let on_map = run(&scenario, FrictionKind::Slip, &mut Discard).unwrap();
     assert_eq!(reference.final_state, on_map.final_state);
-    assert_eq!(reference.rhs_evals, on_map.rhs_evals);
+    // The same steps; only the Jacobians cost more, as a height map is not declared
+    // uniform and its position columns are evaluated.
+    assert_eq!(
+        (reference.integrator_steps, reference.rejected_steps),
+        (on_map.integrator_steps, on_map.rejected_steps)
+    );
     std::fs::remove_file(file).unwrap();
 }
 

@@ -128,10 +128,10 @@ impl RoverBuilder {
                 self.wheels.len()
             )));
         }
-        let mut actuator_offsets = Vec::with_capacity(self.wheels.len());
+        let mut actuator_ranges = Vec::with_capacity(self.wheels.len());
         let mut offset = index::FIRST_ACTUATOR;
         for wheel in &self.wheels {
-            actuator_offsets.push(offset);
+            actuator_ranges.push((offset, offset + wheel.motor.state_len()));
             offset += wheel.motor.state_len();
         }
         let friction_offset = offset;
@@ -150,7 +150,7 @@ impl RoverBuilder {
             wheels: self.wheels,
             friction,
             terrain: self.terrain,
-            actuator_offsets,
+            actuator_ranges,
             friction_offset,
             dim,
             free_mass_inverse,
@@ -180,7 +180,8 @@ pub struct Rover {
     wheels: Vec<Wheel>,
     friction: Box<dyn Friction>,
     terrain: Box<dyn Terrain>,
-    actuator_offsets: Vec<usize>,
+    /// `(start, end)` of each wheel's actuator states in the state vector.
+    actuator_ranges: Vec<(usize, usize)>,
     friction_offset: usize,
     dim: usize,
     free_mass_inverse: Matrix3<f64>,
@@ -300,9 +301,8 @@ impl Rover {
         state[index::X] = x;
         state[index::Y] = y;
         state[index::PSI] = psi;
-        for (wheel, &offset) in self.wheels.iter().zip(&self.actuator_offsets) {
-            let len = wheel.motor.state_len();
-            wheel.motor.initial_state(0.0, &mut state[offset..offset + len]);
+        for (wheel, &(start, end)) in self.wheels.iter().zip(&self.actuator_ranges) {
+            wheel.motor.initial_state(0.0, &mut state[start..end]);
         }
         self.friction.initial_state(&mut state[self.friction_offset..]);
         state
@@ -311,8 +311,8 @@ impl Rover {
     /// Where wheel `k`'s actuator states sit in the state vector.
     #[must_use]
     pub fn actuator_state_range(&self, k: usize) -> std::ops::Range<usize> {
-        let start = self.actuator_offsets[k];
-        start..start + self.wheels[k].motor.state_len()
+        let (start, end) = self.actuator_ranges[k];
+        start..end
     }
 
     /// Where the friction model's states sit in the state vector.
@@ -328,10 +328,10 @@ impl Rover {
         if i < BODY.len() {
             return BODY[i].to_string();
         }
-        for (k, (wheel, &offset)) in self.wheels.iter().zip(&self.actuator_offsets).enumerate() {
+        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
             let names = wheel.motor.state_names();
-            if (offset..offset + names.len()).contains(&i) {
-                return format!("{}_{}", names[i - offset], k + 1);
+            if (start..end).contains(&i) {
+                return format!("{}_{}", names[i - start], k + 1);
             }
         }
         format!("friction_state_{}", i - self.friction_offset)
@@ -392,9 +392,9 @@ impl Rover {
         let wheels: f64 = self
             .wheels
             .iter()
-            .zip(&self.actuator_offsets)
-            .map(|(w, &o)| {
-                let omega = w.motor.omega(&state[o..o + w.motor.state_len()]);
+            .zip(&self.actuator_ranges)
+            .map(|(w, &(start, end))| {
+                let omega = w.motor.omega(&state[start..end]);
                 0.5 * w.motor.rotor_inertia() * omega * omega
             })
             .sum();
@@ -405,6 +405,12 @@ impl Rover {
 impl OdeSystem for Rover {
     fn dim(&self) -> usize {
         self.dim
+    }
+
+    /// The supplied energy never feeds back, and on uniform terrain neither does the
+    /// position: the attitude, hence everything, depends only on the heading.
+    fn is_inert(&self, i: usize) -> bool {
+        i == index::ENERGY || (self.terrain.is_uniform() && (i == index::X || i == index::Y))
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
@@ -422,8 +428,8 @@ impl OdeSystem for Rover {
         }
 
         let mut power = 0.0;
-        for (k, (wheel, &offset)) in self.wheels.iter().zip(&self.actuator_offsets).enumerate() {
-            let motor_state = &x[offset..offset + wheel.motor.state_len()];
+        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
+            let motor_state = &x[start..end];
             self.wheel_speed[k] = wheel.motor.omega(motor_state);
             self.motor_current[k] = wheel.motor.current(motor_state, self.voltages[k]);
             power += wheel.motor.supply_power(motor_state, self.voltages[k]);
@@ -461,10 +467,9 @@ impl OdeSystem for Rover {
         dx[index::R] = nu_dot.z;
         dx[index::ENERGY] = power;
 
-        for (k, (wheel, &offset)) in self.wheels.iter().zip(&self.actuator_offsets).enumerate() {
-            let len = wheel.motor.state_len();
+        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
             let load = self.contact.wheels[k].load_torque;
-            wheel.motor.derivatives(&x[offset..offset + len], self.voltages[k], load, &mut dx[offset..offset + len]);
+            wheel.motor.derivatives(&x[start..end], self.voltages[k], load, &mut dx[start..end]);
         }
         self.last.state.copy_from_slice(x);
         self.last.derivative.copy_from_slice(dx);

@@ -193,3 +193,29 @@ fn a_reused_evaluation_is_the_fresh_one() {
     assert_ne!(before, dx);
     assert_eq!((dx, rover.contact(0.0, &state).unwrap().force_x), fresh(&[2.0; 4], &state));
 }
+
+#[test]
+fn states_declared_inert_move_no_derivative() {
+    // The stiff integrator skips the Jacobian columns of inert states, assuming they are
+    // exactly zero. On flat ground and on a plane that must hold for the position and the
+    // supplied energy, bit for bit, at a moving state; on any terrain for the energy.
+    use rover_sim::OdeSystem;
+    for terrain in [None, Some(Box::new(InclinedPlane::new(0.3, 1.0).unwrap()) as Box<dyn rover_dynamics::Terrain>)] {
+        let mut sim = simulation(rover(slip_friction(&layout()), terrain), stiff());
+        run_for(&mut sim, &[6.0, 6.0, 3.0, 3.0], 1.5);
+        let state = sim.state().to_vec();
+        let rover = sim.rover_mut();
+        let mut reference = vec![0.0; state.len()];
+        rover.rhs(0.0, &state, &mut reference).unwrap();
+        let inert: Vec<usize> = (0..state.len()).filter(|&i| rover.is_inert(i)).collect();
+        assert_eq!(inert, [index::X, index::Y, index::ENERGY]);
+        for i in inert {
+            let mut moved = state.clone();
+            moved[i] += 0.37;
+            let mut derivative = vec![0.0; state.len()];
+            rover.rhs(0.0, &moved, &mut derivative).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&derivative), bits(&reference), "state {i}");
+        }
+    }
+}

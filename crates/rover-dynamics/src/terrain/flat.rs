@@ -16,6 +16,10 @@ impl Terrain for FlatTerrain {
         Vector3::new(0.0, 0.0, -1.0)
     }
 
+    fn is_uniform(&self) -> bool {
+        true
+    }
+
     fn attitude(&self, _x: f64, _y: f64, _psi: f64) -> TerrainAttitude {
         TerrainAttitude { phi: 0.0, theta: 0.0, ground_z: 0.0 }
     }

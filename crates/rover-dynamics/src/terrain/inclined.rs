@@ -56,4 +56,8 @@ impl Terrain for InclinedPlane {
     fn up_normal(&self, _x: f64, _y: f64) -> Vector3<f64> {
         self.normal
     }
+
+    fn is_uniform(&self) -> bool {
+        true
+    }
 }

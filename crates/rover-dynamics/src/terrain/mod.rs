@@ -40,6 +40,13 @@ pub trait Terrain: Send + Sync + Debug {
     /// Unit normal pointing out of the ground (up), in NED components (its z is negative).
     fn up_normal(&self, x: f64, y: f64) -> Vector3<f64>;
 
+    /// True when the normal is the same everywhere (level ground, a plane): the
+    /// attitude then does not depend on the position, and neither do the rover's
+    /// dynamics. The default, `false`, is always correct.
+    fn is_uniform(&self) -> bool {
+        false
+    }
+
     /// Roll and pitch of a body with yaw `psi` whose z axis is the downward ground normal.
     ///
     /// With `d` the downward normal and `d' = Rz(psi)^T d`, the ZYX rotation

@@ -43,26 +43,45 @@ pub(crate) fn factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
 }
 
 /// Solves `A x = b` in place using the factors from [`factor`].
+#[cfg(test)]
 pub(crate) fn solve(a: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
+    let mut columns = vec![0.0; n * n];
+    transpose(a, n, &mut columns);
+    solve_by_columns(&columns, n, pivots, b);
+}
+
+/// Copies the row-major factors into column-major order for [`solve_by_columns`].
+pub(crate) fn transpose(a: &[f64], n: usize, columns: &mut [f64]) {
+    for (i, row) in a[..n * n].chunks_exact(n).enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            columns[j * n + i] = v;
+        }
+    }
+}
+
+/// Solves `A x = b` in place with the factors in column-major order (`columns[j * n + i]`
+/// is entry `(i, j)`): each solved unknown is subtracted from the rest of `b` along a
+/// contiguous column, a loop without a carried dependency that the compiler vectorises.
+/// The forward pass does each row's subtractions in the same order as the row form.
+pub(crate) fn solve_by_columns(columns: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
     let b = &mut b[..n];
     for (i, &p) in pivots[..n].iter().enumerate() {
         b.swap(i, p);
     }
-    for (i, row) in a.chunks_exact(n).enumerate().take(n) {
-        let (done, rest) = b.split_at_mut(i);
-        let mut sum = rest[0];
-        for (x, y) in row[..i].iter().zip(done.iter()) {
-            sum -= x * y;
+    for (j, column) in columns[..n * n].chunks_exact(n).enumerate() {
+        let (done, rest) = b.split_at_mut(j + 1);
+        let x = done[j];
+        for (bi, &l) in rest.iter_mut().zip(&column[j + 1..]) {
+            *bi -= l * x;
         }
-        rest[0] = sum;
     }
-    for (i, row) in a.chunks_exact(n).enumerate().take(n).rev() {
-        let (head, later) = b.split_at_mut(i + 1);
-        let mut sum = head[i];
-        for (x, y) in row[i + 1..].iter().zip(later.iter()) {
-            sum -= x * y;
+    for (j, column) in columns[..n * n].chunks_exact(n).enumerate().rev() {
+        let (head, _) = b.split_at_mut(j + 1);
+        let x = head[j] / column[j];
+        head[j] = x;
+        for (bi, &u) in head[..j].iter_mut().zip(&column[..j]) {
+            *bi -= u * x;
         }
-        head[i] = sum / row[i];
     }
 }
 

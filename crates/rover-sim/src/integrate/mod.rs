@@ -29,6 +29,14 @@ pub trait OdeSystem {
     /// # Errors
     /// A [`SimError`] when the state is outside the model's domain.
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError>;
+
+    /// True when no component of `f` depends on state `i` (a quadrature such as an
+    /// energy integral, or a position on uniform ground). Implicit integrators skip such
+    /// columns of the Jacobian, which are exactly zero. The default, `false`, is always
+    /// correct; `true` must be exact.
+    fn is_inert(&self, _i: usize) -> bool {
+        false
+    }
 }
 
 /// Work done by one call of [`Integrator::advance`].
@@ -217,4 +225,39 @@ pub(crate) fn ensure_len(v: &mut Vec<f64>, n: usize) {
 pub(crate) fn clip_step(t: f64, h: f64, end: f64) -> (f64, bool) {
     let remaining = end - t;
     if h >= remaining * (1.0 - 1e-12) { (remaining, true) } else { (h, false) }
+}
+
+/// The next step towards `end` for a proposed `h`, without a sliver of a step before
+/// `end`: the rest is taken in one step if that stretches `h` by at most 25 % (and stays
+/// within `max_step`), and in two equal steps if it is less than `2 h`. The error control
+/// judges the stretched step like any other; after a rejection (`stretch` false) `h` is
+/// not stretched, or the rejected step would be tried again. Returns the step and whether
+/// it lands on `end`.
+pub(crate) fn plan_step(t: f64, h: f64, end: f64, max_step: f64, stretch: bool) -> (f64, bool) {
+    let remaining = end - t;
+    if h >= remaining * (1.0 - 1e-12) || (stretch && 1.25 * h >= remaining && remaining <= max_step) {
+        (remaining, true)
+    } else if 2.0 * h > remaining {
+        (0.5 * remaining, false)
+    } else {
+        (h, false)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::plan_step;
+
+    #[test]
+    fn steps_leave_no_sliver_before_the_end() {
+        // Within 25 % of the rest: one stretched step onto the end.
+        assert_eq!(plan_step(0.0, 0.009, 0.01, 0.01, true), (0.01, true));
+        // After a rejection the same step must not come back.
+        assert_eq!(plan_step(0.0, 0.009, 0.01, 0.01, false), (0.005, false));
+        // Less than twice the step left: two equal halves, each smaller than h.
+        assert_eq!(plan_step(0.0, 0.006, 0.01, 0.01, true), (0.005, false));
+        // Far from the end: the proposed step; never stretched beyond max_step.
+        assert_eq!(plan_step(0.0, 0.002, 0.01, 0.01, true), (0.002, false));
+        assert_eq!(plan_step(0.0, 0.009, 0.01, 0.009, true), (0.005, false));
+    }
 }

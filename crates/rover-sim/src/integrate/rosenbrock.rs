@@ -1,4 +1,4 @@
-use super::{AdvanceStats, Integrator, OdeSystem, Tolerances, clip_step, ensure_len, lu};
+use super::{AdvanceStats, Integrator, OdeSystem, Tolerances, ensure_len, lu, plan_step};
 use crate::SimError;
 
 /// Rosenbrock 2(3), the L-stable modified Rosenbrock pair of Shampine and Reichelt
@@ -28,6 +28,8 @@ pub struct Rosenbrock23 {
     jacobian: Vec<f64>,
     time_derivative: Vec<f64>,
     w: Vec<f64>,
+    /// The factors of `w`, column-major, for the solves.
+    w_columns: Vec<f64>,
     pivots: Vec<usize>,
     f0: Vec<f64>,
     f1: Vec<f64>,
@@ -69,6 +71,7 @@ impl Rosenbrock23 {
             jacobian: Vec::new(),
             time_derivative: Vec::new(),
             w: Vec::new(),
+            w_columns: Vec::new(),
             pivots: Vec::new(),
             f0: Vec::new(),
             f1: Vec::new(),
@@ -84,6 +87,7 @@ impl Rosenbrock23 {
     fn allocate(&mut self, n: usize) {
         ensure_len(&mut self.jacobian, n * n);
         ensure_len(&mut self.w, n * n);
+        ensure_len(&mut self.w_columns, n * n);
         if self.pivots.len() != n {
             self.pivots = vec![0; n];
         }
@@ -102,11 +106,20 @@ impl Rosenbrock23 {
         }
     }
 
-    /// Forward-difference Jacobian at `(t, x)` with `f0 = f(t, x)`, column by column.
+    /// Forward-difference Jacobian at `(t, x)` with `f0 = f(t, x)`, column by column;
+    /// the columns of inert states ([`OdeSystem::is_inert`]) are zero without evaluation.
     fn update_jacobian(&mut self, system: &mut dyn OdeSystem, t: f64, x: &[f64]) -> Result<u64, SimError> {
         let n = x.len();
         self.stage.copy_from_slice(x);
+        let mut evaluations = 1;
         for j in 0..n {
+            if system.is_inert(j) {
+                for i in 0..n {
+                    self.jacobian[i * n + j] = 0.0;
+                }
+                continue;
+            }
+            evaluations += 1;
             let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
             self.stage[j] = x[j] + delta;
             system.rhs(t, &self.stage, &mut self.f1)?;
@@ -120,7 +133,7 @@ impl Rosenbrock23 {
         for i in 0..n {
             self.time_derivative[i] = (self.f1[i] - self.f0[i]) / dt;
         }
-        Ok(n as u64 + 1)
+        Ok(evaluations)
     }
 }
 
@@ -145,6 +158,7 @@ impl Integrator for Rosenbrock23 {
         system.rhs(time, x, &mut self.f0)?;
         stats.rhs_evals += 1;
         let mut h = self.step.min(tol.max_step);
+        let mut rejected_in_a_row = 0_u32;
         while time < end {
             if self.jacobian_age >= self.max_jacobian_age {
                 stats.rhs_evals += self.update_jacobian(system, time, x)?;
@@ -152,51 +166,46 @@ impl Integrator for Rosenbrock23 {
                 self.jacobian_age = 0;
                 self.factored_step = f64::NAN;
             }
-            let (step, last) = clip_step(time, h, end);
+            let (step, last) = plan_step(time, h, end, tol.max_step, rejected_in_a_row == 0);
             // W = I - h d J, factorised again only when J changed or h left the reuse band.
             let ratio = step / self.factored_step;
             let reuse_w = (W_REUSE..=1.0 + 1e-12).contains(&ratio);
             if !reuse_w {
-                for i in 0..n {
-                    for j in 0..n {
-                        self.w[i * n + j] = f64::from(u8::from(i == j)) - step * D * self.jacobian[i * n + j];
-                    }
+                for (k, (w, &j)) in self.w.iter_mut().zip(&self.jacobian).enumerate() {
+                    *w = f64::from(u8::from(k % (n + 1) == 0)) - step * D * j;
                 }
                 if !lu::factor(&mut self.w, n, &mut self.pivots) {
                     return Err(SimError::SingularMatrix { time, integrator: "rosenbrock23" });
                 }
+                lu::transpose(&self.w, n, &mut self.w_columns);
                 self.factored_step = step;
             }
-            for i in 0..n {
-                self.k1[i] = self.f0[i] + step * D * self.time_derivative[i];
-            }
-            lu::solve(&self.w, n, &self.pivots, &mut self.k1);
-            for i in 0..n {
-                self.stage[i] = x[i] + 0.5 * step * self.k1[i];
-            }
+            combine(&mut self.k1, &self.f0, step * D, &self.time_derivative);
+            lu::solve_by_columns(&self.w_columns, n, &self.pivots, &mut self.k1);
+            combine(&mut self.stage, x, 0.5 * step, &self.k1);
             system.rhs(time + 0.5 * step, &self.stage, &mut self.f1)?;
-            for i in 0..n {
-                self.k2[i] = self.f1[i] - self.k1[i];
-            }
-            lu::solve(&self.w, n, &self.pivots, &mut self.k2);
-            for i in 0..n {
-                self.k2[i] += self.k1[i];
-                self.next[i] = x[i] + step * self.k2[i];
+            combine(&mut self.k2, &self.f1, -1.0, &self.k1);
+            lu::solve_by_columns(&self.w_columns, n, &self.pivots, &mut self.k2);
+            for ((k2, &k1), (next, &xi)) in self.k2.iter_mut().zip(&self.k1).zip(self.next.iter_mut().zip(x.iter())) {
+                *k2 += k1;
+                *next = xi + step * *k2;
             }
             system.rhs(time + step, &self.next, &mut self.f2)?;
-            for i in 0..n {
-                self.k3[i] = self.f2[i] - E32 * (self.k2[i] - self.f1[i]) - 2.0 * (self.k1[i] - self.f0[i])
-                    + step * D * self.time_derivative[i];
+            let earlier = self.k1.iter().zip(&self.k2).zip(self.f0.iter().zip(&self.f1));
+            let latest = self.f2.iter().zip(&self.time_derivative);
+            for ((k3, (&f2, &t)), ((&k1, &k2), (&f0, &f1))) in self.k3.iter_mut().zip(latest).zip(earlier) {
+                *k3 = f2 - E32 * (k2 - f1) - 2.0 * (k1 - f0) + step * D * t;
             }
-            lu::solve(&self.w, n, &self.pivots, &mut self.k3);
+            lu::solve_by_columns(&self.w_columns, n, &self.pivots, &mut self.k3);
             stats.rhs_evals += 2;
-            for i in 0..n {
-                // Reuse k3 as the error estimate.
-                self.k3[i] = step / 6.0 * (self.k1[i] - 2.0 * self.k2[i] + self.k3[i]);
+            // Reuse k3 as the error estimate.
+            for (k3, (&k1, &k2)) in self.k3.iter_mut().zip(self.k1.iter().zip(&self.k2)) {
+                *k3 = step / 6.0 * (k1 - 2.0 * k2 + *k3);
             }
             let err = tol.error_norm(&self.k3, x, &self.next);
             let factor = if err > 0.0 { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
             if err <= 1.0 && err.is_finite() {
+                rejected_in_a_row = 0;
                 x.copy_from_slice(&self.next);
                 std::mem::swap(&mut self.f0, &mut self.f2);
                 time = if last { end } else { time + step };
@@ -209,8 +218,11 @@ impl Integrator for Rosenbrock23 {
                 }
             } else {
                 stats.rejected += 1;
-                if self.jacobian_age > 0 {
-                    // A reused Jacobian may be what failed: refresh it before shrinking further.
+                rejected_in_a_row += 1;
+                if self.jacobian_age > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
+                    // A reused Jacobian may be what failed: after a first rejection the
+                    // smaller step usually succeeds (the input changed, or the dynamics
+                    // turned); if it fails again, refresh before shrinking further.
                     self.jacobian_age = self.max_jacobian_age;
                 }
                 h = step * if err.is_finite() { factor.min(0.9) } else { 0.2 };
@@ -221,5 +233,12 @@ impl Integrator for Rosenbrock23 {
         }
         self.step = h;
         Ok(stats)
+    }
+}
+
+/// `out = x + a y`, element by element.
+fn combine(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
+    for (o, (&xi, &yi)) in out.iter_mut().zip(x.iter().zip(y)) {
+        *o = xi + a * yi;
     }
 }
