@@ -65,6 +65,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .to_vec(),
         ));
     }
+    for age in [20, 50] {
+        methods.push((
+            format!("ROS2, Jacobian age {age}"),
+            [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]
+                .map(|r| IntegratorConfig::Ros2(RosenbrockSettings::new(tol(r), age)))
+                .to_vec(),
+        ));
+    }
     let mut csv = String::from("method,setting,wall_s,rhs_evals,position_error_m,velocity_error_mps\n");
     let mut panel = Panel::new()
         .title(format!("{name}, slip model: error against cost"))
@@ -96,7 +104,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let setting = match config {
                 IntegratorConfig::Rk4 { substeps } => format!("h = {} s", 0.01 / f64::from(substeps)),
                 IntegratorConfig::Dopri5(t) => format!("rtol = {:e}", t.rtol),
-                IntegratorConfig::Rosenbrock23(s) => format!("rtol = {:e}", s.rtol),
+                IntegratorConfig::Rosenbrock23(s) | IntegratorConfig::Ros2(s) => format!("rtol = {:e}", s.rtol),
             };
             csv.push_str(&format!("{label},{setting},{wall},{evals},{position:e},{velocity:e}\n"));
             println!(

@@ -60,6 +60,8 @@ fn adaptive_methods_meet_their_tolerance() {
     for (config, bound) in [
         (IntegratorConfig::Dopri5(tolerances), 2e-6),
         (IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 1)), 1e-4),
+        (IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, 1)), 1e-4),
+        (IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, 20)), 1e-4),
     ] {
         let mut x = [1.0, 0.0];
         integrate(config, &mut Oscillator, &mut x, 0.5, 20);
@@ -86,6 +88,37 @@ fn rosenbrock_is_stable_and_cheap_on_stiff_problems() {
     let explicit = integrate(IntegratorConfig::Dopri5(tolerances), &mut Stiff(1e4), &mut y, 0.01, 500);
     assert_relative_eq!(y[0], 5f64.cos(), epsilon = 1e-5);
     assert!(evals * 3 < explicit, "rosenbrock {evals} evaluations, dopri5 {explicit}");
+}
+
+#[test]
+fn ros2_is_stable_second_order_and_handles_time_dependence() {
+    // The test problem is non-autonomous (it tracks cos t), so the df/dt terms of the two
+    // stages are exercised. With the step held at max_step (a loose tolerance) halving
+    // the step must divide the error by about 4: second order, also with a Jacobian
+    // reused over 20 steps (a W-method keeps its order for any W). Non-stiff here
+    // (lambda = 1): with h lambda near 1 the forced problem shows the order reduction of
+    // a method of stage order 1, which is expected, not a defect.
+    for age in [1, 20] {
+        let error = |max_step: f64| {
+            let tolerances = Tolerances { rtol: 0.5, atol: 1.0, min_step: 1e-12, max_step };
+            let mut x = [1.0];
+            integrate(
+                IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, age)),
+                &mut Stiff(1.0),
+                &mut x,
+                0.1,
+                30,
+            );
+            (x[0] - 3f64.cos()).abs()
+        };
+        let ratio = error(0.01) / error(0.005);
+        assert!((3.0..5.5).contains(&ratio), "age {age}: error ratio {ratio}");
+    }
+    // And L-stable: lambda = 1e4 at steps of 0.01 (h lambda = 100) follows the slow solution.
+    let tolerances = Tolerances { rtol: 1e-6, atol: 1e-8, min_step: 1e-12, max_step: 0.01 };
+    let mut x = [1.0];
+    integrate(IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, 5)), &mut Stiff(1e4), &mut x, 0.01, 500);
+    assert_relative_eq!(x[0], 5f64.cos(), epsilon = 1e-6);
 }
 
 #[test]

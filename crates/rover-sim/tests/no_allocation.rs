@@ -57,6 +57,7 @@ fn stepping_and_observing_allocate_nothing() {
         IntegratorConfig::Dopri5(tolerances),
         IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 1)),
         IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 20)),
+        IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, 20)),
     ];
     for integrator in integrators {
         for slip in [true, false] {

@@ -85,6 +85,82 @@ pub(crate) fn solve_by_columns(columns: &[f64], n: usize, pivots: &[usize], b: &
     }
 }
 
+/// The largest system [`SmallFactors`] takes.
+pub(crate) const SMALL: usize = 16;
+
+/// LU factors of a system of at most [`SMALL`] unknowns, padded to that size with the
+/// identity and stored by columns with explicit zeros outside each triangle, so that a
+/// solve is two fixed-length loops without bounds or branches, which the compiler
+/// unrolls and vectorises with the right-hand side in registers. The forward pass does
+/// each row's subtractions in the order of the textbook row form; the added products
+/// are `0 * x`, which leave a finite sum unchanged.
+#[derive(Debug, Clone)]
+pub(crate) struct SmallFactors {
+    n: usize,
+    pivots: [usize; SMALL],
+    /// `lower[j][i]` is `L(i, j)` below the diagonal, else 0.
+    lower: [[f64; SMALL]; SMALL],
+    /// `upper[j][i]` is `U(i, j)` above the diagonal, else 0.
+    upper: [[f64; SMALL]; SMALL],
+    diagonal: [f64; SMALL],
+}
+
+impl Default for SmallFactors {
+    fn default() -> Self {
+        Self {
+            n: 0,
+            pivots: std::array::from_fn(|i| i),
+            lower: [[0.0; SMALL]; SMALL],
+            upper: [[0.0; SMALL]; SMALL],
+            diagonal: [1.0; SMALL],
+        }
+    }
+}
+
+impl SmallFactors {
+    /// Takes the factors from [`factor`] (`n <= SMALL`).
+    pub(crate) fn set(&mut self, a: &[f64], n: usize, pivots: &[usize]) {
+        debug_assert!(n <= SMALL);
+        *self = Self { n, ..Self::default() };
+        self.pivots[..n].copy_from_slice(&pivots[..n]);
+        for (i, row) in a[..n * n].chunks_exact(n).enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                if j < i {
+                    self.lower[j][i] = v;
+                } else if j > i {
+                    self.upper[j][i] = v;
+                } else {
+                    self.diagonal[i] = v;
+                }
+            }
+        }
+    }
+
+    /// Solves `A x = b` in place (`b` of length `n`).
+    pub(crate) fn solve(&self, b: &mut [f64]) {
+        let n = self.n;
+        let mut x = [0.0; SMALL];
+        x[..n].copy_from_slice(&b[..n]);
+        for (i, &p) in self.pivots.iter().enumerate() {
+            x.swap(i, p);
+        }
+        for (j, column) in self.lower.iter().enumerate() {
+            let xj = x[j];
+            for (xi, &l) in x.iter_mut().zip(column) {
+                *xi -= l * xj;
+            }
+        }
+        for j in (0..SMALL).rev() {
+            let xj = x[j] / self.diagonal[j];
+            x[j] = xj;
+            for (xi, &u) in x.iter_mut().zip(&self.upper[j]) {
+                *xi -= u * xj;
+            }
+        }
+        b[..n].copy_from_slice(&x[..n]);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,6 +198,25 @@ mod tests {
         solve(&factors, n, &pivots, &mut b);
         for (x, t) in b.iter().zip(&x_true) {
             assert!((x - t).abs() < 1e-9, "{x} vs {t}");
+        }
+    }
+
+    #[test]
+    fn small_factors_solve_as_the_dense_form() {
+        let n = 13;
+        let a: Vec<f64> =
+            (0..n * n).map(|k| if k % (n + 1) == 0 { 0.5 } else { ((k * 37 % 19) as f64 - 9.0) / 7.0 }).collect();
+        let x_true: Vec<f64> = (0..n).map(|i| 1.0 - i as f64 / 4.0).collect();
+        let b: Vec<f64> = (0..n).map(|i| (0..n).map(|j| a[i * n + j] * x_true[j]).sum()).collect();
+        let (mut factors, mut pivots) = (a.clone(), vec![0; n]);
+        assert!(factor(&mut factors, n, &mut pivots));
+        let mut small = SmallFactors::default();
+        small.set(&factors, n, &pivots);
+        let (mut x_small, mut x_dense) = (b.clone(), b);
+        small.solve(&mut x_small);
+        solve(&factors, n, &pivots, &mut x_dense);
+        for ((s, d), t) in x_small.iter().zip(&x_dense).zip(&x_true) {
+            assert!((s - t).abs() < 1e-10 && (s - d).abs() <= 1e-14 * (1.0 + d.abs()), "{s} {d} {t}");
         }
     }
 

@@ -7,7 +7,9 @@
 mod dopri5;
 mod lu;
 mod rk4;
+mod ros2;
 mod rosenbrock;
+mod stage_matrix;
 
 use std::fmt::Debug;
 
@@ -15,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 pub use dopri5::Dopri5;
 pub use rk4::Rk4;
+pub use ros2::Ros2;
 pub use rosenbrock::Rosenbrock23;
 
 use crate::SimError;
@@ -63,7 +66,7 @@ impl std::ops::AddAssign for AdvanceStats {
 
 /// Advances a state over an interval.
 pub trait Integrator: Send + Debug {
-    /// Identifier (`rk4`, `dopri5`, `rosenbrock23`).
+    /// Identifier (`rk4`, `dopri5`, `rosenbrock23`, `ros2`).
     fn name(&self) -> &'static str;
     /// Advances `x` from `t` to `t + dt`.
     ///
@@ -144,6 +147,9 @@ pub enum IntegratorConfig {
     Dopri5(Tolerances),
     /// Rosenbrock 2(3) (Shampine's ode23s), adaptive and linearly implicit: L-stable, for stiff slip dynamics.
     Rosenbrock23(RosenbrockSettings),
+    /// ROS2 (Verwer et al.), two-stage, adaptive and linearly implicit: L-stable, two
+    /// evaluations and two solves a step.
+    Ros2(RosenbrockSettings),
 }
 
 /// Settings of the Rosenbrock 2(3) integrator: tolerances and Jacobian reuse.
@@ -167,6 +173,16 @@ impl RosenbrockSettings {
     #[must_use]
     pub fn tolerances(&self) -> Tolerances {
         Tolerances { rtol: self.rtol, atol: self.atol, min_step: self.min_step, max_step: self.max_step }
+    }
+
+    /// Checks the ranges.
+    ///
+    /// # Errors
+    /// [`SimError::OutOfRange`] naming the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.tolerances().validate()?;
+        check("max_jacobian_age", f64::from(self.max_jacobian_age), "at least 1", |v| v >= 1.0)?;
+        Ok(())
     }
 
     /// Given tolerances with a Jacobian refreshed every `max_jacobian_age` steps.
@@ -205,9 +221,12 @@ impl IntegratorConfig {
                 Box::new(Dopri5::new(tolerances))
             }
             Self::Rosenbrock23(settings) => {
-                settings.tolerances().validate()?;
-                check("max_jacobian_age", f64::from(settings.max_jacobian_age), "at least 1", |v| v >= 1.0)?;
+                settings.validate()?;
                 Box::new(Rosenbrock23::new(settings.tolerances(), settings.max_jacobian_age))
+            }
+            Self::Ros2(settings) => {
+                settings.validate()?;
+                Box::new(Ros2::new(settings.tolerances(), settings.max_jacobian_age))
             }
         })
     }

@@ -1,4 +1,5 @@
-use super::{AdvanceStats, Integrator, OdeSystem, Tolerances, ensure_len, lu, plan_step};
+use super::stage_matrix::StageMatrix;
+use super::{AdvanceStats, Integrator, OdeSystem, Tolerances, ensure_len, plan_step};
 use crate::SimError;
 
 /// Rosenbrock 2(3), the L-stable modified Rosenbrock pair of Shampine and Reichelt
@@ -21,16 +22,8 @@ use crate::SimError;
 #[derive(Debug, Clone)]
 pub struct Rosenbrock23 {
     tolerances: Tolerances,
-    max_jacobian_age: u32,
-    jacobian_age: u32,
-    factored_step: f64,
     step: f64,
-    jacobian: Vec<f64>,
-    time_derivative: Vec<f64>,
-    w: Vec<f64>,
-    /// The factors of `w`, column-major, for the solves.
-    w_columns: Vec<f64>,
-    pivots: Vec<usize>,
+    matrix: StageMatrix,
     f0: Vec<f64>,
     f1: Vec<f64>,
     f2: Vec<f64>,
@@ -42,37 +35,24 @@ pub struct Rosenbrock23 {
 }
 
 const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
-/// A factorised `W = I - h' d J` also serves steps `h` in `[W_REUSE * h', h']`: for a
-/// W-method that is the exact formula with the approximation `(h' / h) J` of the
-/// Jacobian, so the order holds, and the larger `h'` damps the stiff modes more, not
-/// less. It saves refactorising for the step that is shortened to end on a control
-/// instant, and for the rounding of the period.
-const W_REUSE: f64 = 0.5;
+const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
 /// Step growth below this factor is not taken, so that `W` can be reused (as in Hairer
 /// and Wanner's RADAU5, which keeps `h` for growth factors in `[1, 1.2]`).
-const GROWTH_HYSTERESIS: f64 = 1.2;
-const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
+pub(crate) const GROWTH_HYSTERESIS: f64 = 1.2;
 
 impl Rosenbrock23 {
     /// An integrator with the given (validated) tolerances that refreshes its Jacobian
-    /// after every `max_jacobian_age` accepted steps (1: every step) and after a rejected
-    /// step taken with an older one. The formula is a W-method (Shampine and Reichelt):
-    /// its order holds for any `W`, so a somewhat stale Jacobian costs accuracy only
-    /// through the error control, and saves `n + 1` evaluations per reused step.
+    /// after every `max_jacobian_age` accepted steps (1: every step) and after a second
+    /// rejected step in a row taken with an older one. The formula is a W-method (Shampine
+    /// and Reichelt): its order holds for any `W`, so a somewhat stale Jacobian costs
+    /// accuracy only through the error control, and saves up to `n + 1` evaluations per
+    /// reused step.
     #[must_use]
     pub fn new(tolerances: Tolerances, max_jacobian_age: u32) -> Self {
-        let max_jacobian_age = max_jacobian_age.max(1);
         Self {
             step: tolerances.max_step * 0.1,
             tolerances,
-            max_jacobian_age,
-            jacobian_age: max_jacobian_age,
-            factored_step: f64::NAN,
-            jacobian: Vec::new(),
-            time_derivative: Vec::new(),
-            w: Vec::new(),
-            w_columns: Vec::new(),
-            pivots: Vec::new(),
+            matrix: StageMatrix::new(D, max_jacobian_age),
             f0: Vec::new(),
             f1: Vec::new(),
             f2: Vec::new(),
@@ -85,14 +65,8 @@ impl Rosenbrock23 {
     }
 
     fn allocate(&mut self, n: usize) {
-        ensure_len(&mut self.jacobian, n * n);
-        ensure_len(&mut self.w, n * n);
-        ensure_len(&mut self.w_columns, n * n);
-        if self.pivots.len() != n {
-            self.pivots = vec![0; n];
-        }
+        self.matrix.allocate(n);
         for v in [
-            &mut self.time_derivative,
             &mut self.f0,
             &mut self.f1,
             &mut self.f2,
@@ -104,36 +78,6 @@ impl Rosenbrock23 {
         ] {
             ensure_len(v, n);
         }
-    }
-
-    /// Forward-difference Jacobian at `(t, x)` with `f0 = f(t, x)`, column by column;
-    /// the columns of inert states ([`OdeSystem::is_inert`]) are zero without evaluation.
-    fn update_jacobian(&mut self, system: &mut dyn OdeSystem, t: f64, x: &[f64]) -> Result<u64, SimError> {
-        let n = x.len();
-        self.stage.copy_from_slice(x);
-        let mut evaluations = 1;
-        for j in 0..n {
-            if system.is_inert(j) {
-                for i in 0..n {
-                    self.jacobian[i * n + j] = 0.0;
-                }
-                continue;
-            }
-            evaluations += 1;
-            let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
-            self.stage[j] = x[j] + delta;
-            system.rhs(t, &self.stage, &mut self.f1)?;
-            self.stage[j] = x[j];
-            for i in 0..n {
-                self.jacobian[i * n + j] = (self.f1[i] - self.f0[i]) / delta;
-            }
-        }
-        let dt = f64::EPSILON.sqrt() * t.abs().max(1.0);
-        system.rhs(t + dt, x, &mut self.f1)?;
-        for i in 0..n {
-            self.time_derivative[i] = (self.f1[i] - self.f0[i]) / dt;
-        }
-        Ok(evaluations)
     }
 }
 
@@ -160,43 +104,29 @@ impl Integrator for Rosenbrock23 {
         let mut h = self.step.min(tol.max_step);
         let mut rejected_in_a_row = 0_u32;
         while time < end {
-            if self.jacobian_age >= self.max_jacobian_age {
-                stats.rhs_evals += self.update_jacobian(system, time, x)?;
+            if self.matrix.is_stale() {
+                stats.rhs_evals += self.matrix.refresh(system, time, x, &self.f0)?;
                 stats.jacobians += 1;
-                self.jacobian_age = 0;
-                self.factored_step = f64::NAN;
             }
             let (step, last) = plan_step(time, h, end, tol.max_step, rejected_in_a_row == 0);
-            // W = I - h d J, factorised again only when J changed or h left the reuse band.
-            let ratio = step / self.factored_step;
-            let reuse_w = (W_REUSE..=1.0 + 1e-12).contains(&ratio);
-            if !reuse_w {
-                for (k, (w, &j)) in self.w.iter_mut().zip(&self.jacobian).enumerate() {
-                    *w = f64::from(u8::from(k % (n + 1) == 0)) - step * D * j;
-                }
-                if !lu::factor(&mut self.w, n, &mut self.pivots) {
-                    return Err(SimError::SingularMatrix { time, integrator: "rosenbrock23" });
-                }
-                lu::transpose(&self.w, n, &mut self.w_columns);
-                self.factored_step = step;
-            }
-            combine(&mut self.k1, &self.f0, step * D, &self.time_derivative);
-            lu::solve_by_columns(&self.w_columns, n, &self.pivots, &mut self.k1);
+            self.matrix.prepare(step, time, "rosenbrock23")?;
+            combine(&mut self.k1, &self.f0, step * D, self.matrix.time_derivative());
+            self.matrix.solve(&mut self.k1);
             combine(&mut self.stage, x, 0.5 * step, &self.k1);
             system.rhs(time + 0.5 * step, &self.stage, &mut self.f1)?;
             combine(&mut self.k2, &self.f1, -1.0, &self.k1);
-            lu::solve_by_columns(&self.w_columns, n, &self.pivots, &mut self.k2);
+            self.matrix.solve(&mut self.k2);
             for ((k2, &k1), (next, &xi)) in self.k2.iter_mut().zip(&self.k1).zip(self.next.iter_mut().zip(x.iter())) {
                 *k2 += k1;
                 *next = xi + step * *k2;
             }
             system.rhs(time + step, &self.next, &mut self.f2)?;
             let earlier = self.k1.iter().zip(&self.k2).zip(self.f0.iter().zip(&self.f1));
-            let latest = self.f2.iter().zip(&self.time_derivative);
+            let latest = self.f2.iter().zip(self.matrix.time_derivative());
             for ((k3, (&f2, &t)), ((&k1, &k2), (&f0, &f1))) in self.k3.iter_mut().zip(latest).zip(earlier) {
                 *k3 = f2 - E32 * (k2 - f1) - 2.0 * (k1 - f0) + step * D * t;
             }
-            lu::solve_by_columns(&self.w_columns, n, &self.pivots, &mut self.k3);
+            self.matrix.solve(&mut self.k3);
             stats.rhs_evals += 2;
             // Reuse k3 as the error estimate.
             for (k3, (&k1, &k2)) in self.k3.iter_mut().zip(self.k1.iter().zip(&self.k2)) {
@@ -210,20 +140,16 @@ impl Integrator for Rosenbrock23 {
                 std::mem::swap(&mut self.f0, &mut self.f2);
                 time = if last { end } else { time + step };
                 stats.steps += 1;
-                self.jacobian_age += 1;
-                if factor < 1.0 {
-                    h = step * factor;
-                } else if !last && factor > GROWTH_HYSTERESIS {
-                    h = (step * factor).min(tol.max_step);
-                }
+                self.matrix.accepted();
+                h = next_step(step, factor, last, h, tol.max_step);
             } else {
                 stats.rejected += 1;
                 rejected_in_a_row += 1;
-                if self.jacobian_age > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
+                if self.matrix.age() > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
                     // A reused Jacobian may be what failed: after a first rejection the
                     // smaller step usually succeeds (the input changed, or the dynamics
                     // turned); if it fails again, refresh before shrinking further.
-                    self.jacobian_age = self.max_jacobian_age;
+                    self.matrix.expire();
                 }
                 h = step * if err.is_finite() { factor.min(0.9) } else { 0.2 };
                 if h < tol.min_step {
@@ -236,8 +162,21 @@ impl Integrator for Rosenbrock23 {
     }
 }
 
+/// The step after an accepted `step` whose error suggests `factor`: shrunk at once,
+/// grown only past [`GROWTH_HYSTERESIS`] and not from a step shortened to end on the
+/// control instant (`last`), where the proposal `h` stands.
+pub(crate) fn next_step(step: f64, factor: f64, last: bool, h: f64, max_step: f64) -> f64 {
+    if factor < 1.0 {
+        step * factor
+    } else if !last && factor > GROWTH_HYSTERESIS {
+        (step * factor).min(max_step)
+    } else {
+        h
+    }
+}
+
 /// `out = x + a y`, element by element.
-fn combine(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
+pub(crate) fn combine(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
     for (o, (&xi, &yi)) in out.iter_mut().zip(x.iter().zip(y)) {
         *o = xi + a * yi;
     }

@@ -1,0 +1,167 @@
+//! The linear algebra of the linearly implicit (Rosenbrock and W) methods: a
+//! finite-difference Jacobian reused over several steps, and the stage matrix
+//! `W = I - h gamma J`, factorised only when `J` changes or `h` leaves a reuse band.
+
+use super::{OdeSystem, ensure_len, lu};
+use crate::SimError;
+
+/// A factorised `W = I - h' gamma J` also serves steps `h` in `[W_REUSE * h', h']`: for a
+/// W-method that is the exact formula with the approximation `(h' / h) J` of the
+/// Jacobian, so the order holds, and the larger `h'` damps the stiff modes more, not
+/// less. It saves refactorising for the step that is shortened to end on a control
+/// instant, and for the rounding of the period.
+const W_REUSE: f64 = 0.5;
+
+/// Jacobian, time derivative and factorised stage matrix of one integrator.
+#[derive(Debug, Clone)]
+pub(crate) struct StageMatrix {
+    gamma: f64,
+    max_age: u32,
+    age: u32,
+    factored_step: f64,
+    jacobian: Vec<f64>,
+    time_derivative: Vec<f64>,
+    w: Vec<f64>,
+    /// The factors of `w`, column-major, for the solves of a large system.
+    w_columns: Vec<f64>,
+    /// The factors of `w` for the solves of a system of at most `lu::SMALL` states.
+    small: Box<lu::SmallFactors>,
+    pivots: Vec<usize>,
+    probe: Vec<f64>,
+    probe_derivative: Vec<f64>,
+}
+
+impl StageMatrix {
+    /// For `W = I - h gamma J`, with the Jacobian refreshed after `max_age` accepted steps.
+    pub(crate) fn new(gamma: f64, max_age: u32) -> Self {
+        let max_age = max_age.max(1);
+        Self {
+            gamma,
+            max_age,
+            age: max_age,
+            factored_step: f64::NAN,
+            jacobian: Vec::new(),
+            time_derivative: Vec::new(),
+            w: Vec::new(),
+            w_columns: Vec::new(),
+            small: Box::default(),
+            pivots: Vec::new(),
+            probe: Vec::new(),
+            probe_derivative: Vec::new(),
+        }
+    }
+
+    /// Sizes the buffers for `n` states (allocates only when `n` changes).
+    pub(crate) fn allocate(&mut self, n: usize) {
+        ensure_len(&mut self.jacobian, n * n);
+        ensure_len(&mut self.w, n * n);
+        ensure_len(&mut self.w_columns, n * n);
+        if self.pivots.len() != n {
+            self.pivots = vec![0; n];
+        }
+        for v in [&mut self.time_derivative, &mut self.probe, &mut self.probe_derivative] {
+            ensure_len(v, n);
+        }
+    }
+
+    /// True when the Jacobian is due for a refresh.
+    pub(crate) fn is_stale(&self) -> bool {
+        self.age >= self.max_age
+    }
+
+    /// Steps accepted with the current Jacobian.
+    pub(crate) fn age(&self) -> u32 {
+        self.age
+    }
+
+    /// Counts an accepted step.
+    pub(crate) fn accepted(&mut self) {
+        self.age += 1;
+    }
+
+    /// Asks for a refresh before the next step.
+    pub(crate) fn expire(&mut self) {
+        self.age = self.max_age;
+    }
+
+    /// `df/dt` at the last refresh.
+    pub(crate) fn time_derivative(&self) -> &[f64] {
+        &self.time_derivative
+    }
+
+    /// Forward-difference Jacobian and `df/dt` at `(t, x)`, with `f0 = f(t, x)`, column by
+    /// column; the columns of inert states ([`OdeSystem::is_inert`]) are zero without
+    /// evaluation. Returns the evaluations made.
+    pub(crate) fn refresh(
+        &mut self,
+        system: &mut dyn OdeSystem,
+        t: f64,
+        x: &[f64],
+        f0: &[f64],
+    ) -> Result<u64, SimError> {
+        let n = x.len();
+        self.probe.copy_from_slice(x);
+        let mut evaluations = 1;
+        for j in 0..n {
+            if system.is_inert(j) {
+                for i in 0..n {
+                    self.jacobian[i * n + j] = 0.0;
+                }
+                continue;
+            }
+            evaluations += 1;
+            let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
+            self.probe[j] = x[j] + delta;
+            system.rhs(t, &self.probe, &mut self.probe_derivative)?;
+            self.probe[j] = x[j];
+            for i in 0..n {
+                self.jacobian[i * n + j] = (self.probe_derivative[i] - f0[i]) / delta;
+            }
+        }
+        let dt = f64::EPSILON.sqrt() * t.abs().max(1.0);
+        system.rhs(t + dt, x, &mut self.probe_derivative)?;
+        for ((d, &f1), &f0) in self.time_derivative.iter_mut().zip(&self.probe_derivative).zip(f0) {
+            *d = (f1 - f0) / dt;
+        }
+        self.age = 0;
+        self.factored_step = f64::NAN;
+        Ok(evaluations)
+    }
+
+    /// Makes `W` ready for a step `step`: factorised again unless the current factors
+    /// serve it (same Jacobian, step within the reuse band).
+    ///
+    /// # Errors
+    /// [`SimError::SingularMatrix`] when `W` is singular.
+    pub(crate) fn prepare(&mut self, step: f64, time: f64, integrator: &'static str) -> Result<(), SimError> {
+        let ratio = step / self.factored_step;
+        if (W_REUSE..=1.0 + 1e-12).contains(&ratio) {
+            return Ok(());
+        }
+        let n = self.pivots.len();
+        let scale = step * self.gamma;
+        for (k, (w, &j)) in self.w.iter_mut().zip(&self.jacobian).enumerate() {
+            *w = f64::from(u8::from(k % (n + 1) == 0)) - scale * j;
+        }
+        if !lu::factor(&mut self.w, n, &mut self.pivots) {
+            return Err(SimError::SingularMatrix { time, integrator });
+        }
+        if n <= lu::SMALL {
+            self.small.set(&self.w, n, &self.pivots);
+        } else {
+            lu::transpose(&self.w, n, &mut self.w_columns);
+        }
+        self.factored_step = step;
+        Ok(())
+    }
+
+    /// Solves `W x = b` in place with the current factors.
+    pub(crate) fn solve(&self, b: &mut [f64]) {
+        let n = self.pivots.len();
+        if n <= lu::SMALL {
+            self.small.solve(b);
+        } else {
+            lu::solve_by_columns(&self.w_columns, n, &self.pivots, b);
+        }
+    }
+}
