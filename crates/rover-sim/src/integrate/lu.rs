@@ -136,8 +136,52 @@ impl SmallFactors {
         }
     }
 
-    /// Solves `A x = b` in place (`b` of length `n`).
+    /// Solves `A x = b` in place (`b` of length `n`), with the widest vectors the CPU has.
     pub(crate) fn solve(&self, b: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return self.solve_avx512(b);
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return self.solve_avx2(b);
+            }
+        }
+        self.solve_portable(b);
+    }
+
+    /// [`SmallFactors::solve_portable`] compiled for AVX-512 (eight lanes: a column is two
+    /// vectors, where the default x86-64 target, SSE2, needs eight).
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    fn solve_avx512(&self, b: &mut [f64]) {
+        #[target_feature(enable = "avx512f")]
+        fn kernel(factors: &SmallFactors, b: &mut [f64]) {
+            factors.solve_portable(b);
+        }
+        // SAFETY: the caller checked at run time that the CPU has AVX-512F, the only
+        // feature the kernel is compiled for.
+        unsafe { kernel(self, b) }
+    }
+
+    /// [`SmallFactors::solve_portable`] compiled for AVX2 (four lanes).
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    fn solve_avx2(&self, b: &mut [f64]) {
+        #[target_feature(enable = "avx2")]
+        fn kernel(factors: &SmallFactors, b: &mut [f64]) {
+            factors.solve_portable(b);
+        }
+        // SAFETY: the caller checked at run time that the CPU has AVX2, the only feature
+        // the kernel is compiled for.
+        unsafe { kernel(self, b) }
+    }
+
+    /// The solve for the build's own target. The same IEEE operations in the same order
+    /// on every path (no fused multiply-add: Rust never contracts `a * b - c` by itself),
+    /// so every vector width gives the same bits.
+    #[inline(always)]
+    fn solve_portable(&self, b: &mut [f64]) {
         let n = self.n;
         let mut x = [0.0; SMALL];
         x[..n].copy_from_slice(&b[..n]);
@@ -217,6 +261,32 @@ mod tests {
         solve(&factors, n, &pivots, &mut x_dense);
         for ((s, d), t) in x_small.iter().zip(&x_dense).zip(&x_true) {
             assert!((s - t).abs() < 1e-10 && (s - d).abs() <= 1e-14 * (1.0 + d.abs()), "{s} {d} {t}");
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn every_vector_width_solves_to_the_same_bits() {
+        let n = 15;
+        let a: Vec<f64> =
+            (0..n * n).map(|k| if k % (n + 1) == 0 { 2.0 } else { ((k * 31 % 17) as f64 - 8.0) / 9.0 }).collect();
+        let (mut factors, mut pivots) = (a, vec![0; n]);
+        assert!(factor(&mut factors, n, &mut pivots));
+        let mut small = SmallFactors::default();
+        small.set(&factors, n, &pivots);
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let mut portable = b.clone();
+        small.solve_portable(&mut portable);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let mut avx2 = b.clone();
+            small.solve_avx2(&mut avx2);
+            assert_eq!(bits(&avx2), bits(&portable));
+        }
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            let mut avx512 = b.clone();
+            small.solve_avx512(&mut avx512);
+            assert_eq!(bits(&avx512), bits(&portable));
         }
     }
 
