@@ -1,12 +1,17 @@
-//! Branch-free `atan` and `sin` for the batch paths of the magic formulas.
+//! Branch-free `atan` and `sin` for the magic formulas, generic over [`Real`] so that
+//! one definition serves the scalar `mu` and the lane packs of the batch paths.
 //!
 //! `f64::atan` and `f64::sin` call the platform's libm one value at a time; these
 //! kernels use only arithmetic, `copysign`, comparisons and selects, so that the
-//! compiler can vectorise a loop over a buffer. Both are within a few ulps of the
-//! libm results (the tests below bound the error). The magic formulas use them in
-//! `mu` as well as in `mu_batch`, so that the two agree bit for bit.
+//! compiler can vectorise them. Both are within a few ulps of the libm results (the
+//! tests below bound the error). The magic formulas use them in `mu` as well as in
+//! `mu_batch`, and since every path performs the same IEEE operations on each value
+//! (no contraction into fused multiply-adds, which Rust never does by itself), the
+//! two agree bit for bit.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+use super::simd::Real;
 
 /// `tan(3 pi / 8)`.
 const TAN_3PI_8: f64 = 2.414_213_562_373_095;
@@ -17,7 +22,7 @@ const MORE_BITS: f64 = 6.123_233_995_736_766e-17;
 /// `atan` (S. L. Moshier, Cephes Mathematical Library; also Go's `math.Atan`), the
 /// three cases of the reduction merged into one division and selects.
 #[inline(always)]
-pub(crate) fn atan(x: f64) -> f64 {
+pub(crate) fn atan<T: Real>(x: T) -> T {
     const P: [f64; 5] = [
         -8.750_608_600_031_904e-1,
         -1.615_753_718_733_365e1,
@@ -32,42 +37,19 @@ pub(crate) fn atan(x: f64) -> f64 {
         4.853_903_996_359_137e2,
         1.945_506_571_482_614e2,
     ];
+    let k = T::splat;
     let a = x.abs();
-    let big = a > TAN_3PI_8;
-    let mid = a > 0.66;
+    let big = a.gt(TAN_3PI_8);
+    let mid = a.gt(0.66);
     // Reduce to |t| <= 0.66: t = -1/a (big), (a - 1)/(a + 1) (mid), or a.
-    let numerator = if big {
-        -1.0
-    } else if mid {
-        a - 1.0
-    } else {
-        a
-    };
-    let denominator = if big {
-        a
-    } else if mid {
-        a + 1.0
-    } else {
-        1.0
-    };
-    let offset = if big {
-        FRAC_PI_2
-    } else if mid {
-        FRAC_PI_4
-    } else {
-        0.0
-    };
-    let extra = if big {
-        MORE_BITS
-    } else if mid {
-        0.5 * MORE_BITS
-    } else {
-        0.0
-    };
+    let numerator = T::select(big, k(-1.0), T::select(mid, a - k(1.0), a));
+    let denominator = T::select(big, a, T::select(mid, a + k(1.0), k(1.0)));
+    let offset = T::select(big, k(FRAC_PI_2), T::select(mid, k(FRAC_PI_4), k(0.0)));
+    let extra = T::select(big, k(MORE_BITS), T::select(mid, k(0.5 * MORE_BITS), k(0.0)));
     let t = numerator / denominator;
     let z = t * t;
-    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    let p = (((k(P[0]) * z + k(P[1])) * z + k(P[2])) * z + k(P[3])) * z + k(P[4]);
+    let q = ((((z + k(Q[0])) * z + k(Q[1])) * z + k(Q[2])) * z + k(Q[3])) * z + k(Q[4]);
     let y = offset + (t * (z * p / q) + t + extra);
     y.copysign(x)
 }
@@ -76,7 +58,7 @@ pub(crate) fn atan(x: f64) -> f64 {
 /// (pi in two parts) and summed as the Taylor series to the `a^23` term, whose
 /// remainder there is below 1e-18. Outside that domain the result is not a sine.
 #[inline(always)]
-pub(crate) fn sin_within_pi(theta: f64) -> f64 {
+pub(crate) fn sin_within_pi<T: Real>(theta: T) -> T {
     /// `pi - PI`, the part of pi below `PI`'s last bit.
     const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
     // 1 / (2k + 1)! for k = 1..=11, with alternating signs.
@@ -94,11 +76,11 @@ pub(crate) fn sin_within_pi(theta: f64) -> f64 {
         -1.0 / 25_852_016_738_884_976_640_000.0,
     ];
     let a = theta.abs();
-    let a = if a > FRAC_PI_2 { (PI - a) + PI_LO } else { a };
+    let a = T::select(a.gt(FRAC_PI_2), (T::splat(PI) - a) + T::splat(PI_LO), a);
     let z = a * a;
-    let mut s = C[10];
+    let mut s = T::splat(C[10]);
     for &c in C[..10].iter().rev() {
-        s = s * z + c;
+        s = s * z + T::splat(c);
     }
     (a + a * z * s).copysign(theta)
 }
@@ -128,7 +110,7 @@ mod tests {
         let dense = (0..=400_000).map(|k| f64::from(k) * 1e-5 - 2.0);
         let wide = (-3000..=3000).map(|k| 10f64.powf(f64::from(k) / 10.0));
         let joins = [0.66, TAN_3PI_8].into_iter().flat_map(|j| (-50..=50).map(move |k| j + f64::from(k) * 1e-15));
-        let (error, at) = worst_ulps(dense.chain(wide).chain(joins), atan, f64::atan);
+        let (error, at) = worst_ulps(dense.chain(wide).chain(joins), atan::<f64>, f64::atan);
         assert!(error <= 2.0, "{error} ulps at {at}");
         assert!(
             (atan(f64::INFINITY) - FRAC_PI_2).abs() <= 1e-16 && (atan(f64::NEG_INFINITY) + FRAC_PI_2).abs() <= 1e-16
@@ -141,7 +123,7 @@ mod tests {
     fn sin_is_within_a_few_ulps_of_libm_on_its_domain() {
         let dense = (-1_000_000..=1_000_000).map(|k| f64::from(k) * PI / 1e6);
         let small = (-3000..=0).map(|k| 10f64.powf(f64::from(k) / 10.0));
-        let (error, at) = worst_ulps(dense.chain(small), sin_within_pi, f64::sin);
+        let (error, at) = worst_ulps(dense.chain(small), sin_within_pi::<f64>, f64::sin);
         // Near pi the sine is small and the reflection's rounding dominates: allow a
         // few ulps of it, still about 1e-16 of the largest value.
         assert!(error <= 4.0, "{error} ulps at {at}");

@@ -4,6 +4,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use serde::{Deserialize, Serialize};
 
+use super::simd::{self, LaneKernel, Real};
 use super::{SLIP_LIMIT, TyreConditions, TyreModel, fast_math};
 use crate::FrictionError;
 use crate::error::{check, non_negative, positive};
@@ -133,11 +134,11 @@ impl TyreModel for MagicFormula {
     }
 
     /// The formula with the branch-free `atan` and `sin` of `fast_math.rs` (within 2 and
-    /// 4 ulps of libm), so that [`TyreModel::mu_batch`], which the compiler vectorises,
-    /// gives exactly the same values.
+    /// 4 ulps of libm), so that [`TyreModel::mu_batch`], which vectorises them, gives
+    /// exactly the same values.
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
-        kernel(&self.params, slip)
+        self.eval(slip)
     }
 
     fn peak(&self, _conditions: &TyreConditions) -> f64 {
@@ -156,13 +157,11 @@ impl TyreModel for MagicFormula {
         d * (c * phi.atan()).cos() * c / (1.0 + phi * phi) * dphi
     }
 
-    /// [`TyreModel::mu`] over the buffer, the coefficients held in registers; the loop
-    /// vectorises and the values are those of `mu`, bit for bit.
+    /// [`TyreModel::mu`] over the buffer, in packs of lanes on the widest SIMD this CPU
+    /// has (`simd.rs`: AVX-512, AVX2 or the build's baseline); the values are those of
+    /// `mu`, bit for bit.
     fn mu_batch(&self, slips: &[f64], _conditions: &TyreConditions, out: &mut [f64]) {
-        let params = self.params;
-        for (mu, &slip) in out.iter_mut().zip(slips) {
-            *mu = kernel(&params, slip);
-        }
+        simd::map(self, slips, out);
     }
 
     fn parameters(&self) -> Vec<(&'static str, f64)> {
@@ -171,13 +170,17 @@ impl TyreModel for MagicFormula {
     }
 }
 
-/// The magic formula for one slip. The validated range of C keeps the sine's argument
-/// within the kernel's domain, `|C atan(.)| <= pi`.
-#[inline(always)]
-fn kernel(p: &MagicFormulaParams, slip: f64) -> f64 {
-    let bx = (p.b * (slip + p.s_h)).clamp(-SLIP_LIMIT, SLIP_LIMIT);
-    // B x - E (B x - atan(B x)), written without the cancellation of B x - atan(B x).
-    p.d * fast_math::sin_within_pi(p.c * fast_math::atan((1.0 - p.e) * bx + p.e * fast_math::atan(bx))) + p.s_v
+/// The magic formula, on one slip or a pack of them. The validated range of C keeps the
+/// sine's argument within the kernel's domain, `|C atan(.)| <= pi`.
+impl LaneKernel for MagicFormula {
+    #[inline(always)]
+    fn eval<T: Real>(&self, slip: T) -> T {
+        let MagicFormulaParams { b, c, d, e, s_h, s_v } = self.params;
+        let k = T::splat;
+        let bx = (k(b) * (slip + k(s_h))).clamp(-SLIP_LIMIT, SLIP_LIMIT);
+        // B x - E (B x - atan(B x)), written without the cancellation of B x - atan(B x).
+        k(d) * fast_math::sin_within_pi(k(c) * fast_math::atan(k(1.0 - e) * bx + k(e) * fast_math::atan(bx))) + k(s_v)
+    }
 }
 
 /// The magic formula as a scenario file gives it: an optional `surface` preset and any

@@ -30,6 +30,7 @@ mod linear;
 mod lugre;
 mod magic_formula;
 mod pacejka_paper;
+mod simd;
 mod spec;
 mod tmeasy;
 

@@ -4,6 +4,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use serde::{Deserialize, Serialize};
 
+use super::simd::{self, LaneKernel, Real};
 use super::{SLIP_LIMIT, TyreConditions, TyreModel, fast_math};
 use crate::FrictionError;
 use crate::error::{check, non_negative, positive};
@@ -93,13 +94,17 @@ impl PaperPacejka {
         let bs = (self.params.b * slip).clamp(-SLIP_LIMIT, SLIP_LIMIT);
         bs - self.e * (bs - fast_math::atan(bs))
     }
+}
 
-    /// Equation (12) for one slip. `C < 2` keeps the sine's argument within the kernel's
-    /// domain, `|C atan(.)| < pi`.
+/// Equation (12), on one slip or a pack of them. `C < 2` keeps the sine's argument
+/// within the kernel's domain, `|C atan(.)| < pi`.
+impl LaneKernel for PaperPacejka {
     #[inline(always)]
-    fn kernel(mu_max: f64, b: f64, c: f64, e: f64, slip: f64) -> f64 {
-        let bs = (b * slip).clamp(-SLIP_LIMIT, SLIP_LIMIT);
-        mu_max * fast_math::sin_within_pi(c * fast_math::atan(bs - e * (bs - fast_math::atan(bs))))
+    fn eval<T: Real>(&self, slip: T) -> T {
+        let PaperPacejkaParams { mu_max, b, c, .. } = self.params;
+        let k = T::splat;
+        let bs = (k(b) * slip).clamp(-SLIP_LIMIT, SLIP_LIMIT);
+        k(mu_max) * fast_math::sin_within_pi(k(c) * fast_math::atan(bs - k(self.e) * (bs - fast_math::atan(bs))))
     }
 }
 
@@ -109,22 +114,18 @@ impl TyreModel for PaperPacejka {
     }
 
     /// Equation (12), with the branch-free `atan` and `sin` of `fast_math.rs` (within 2
-    /// and 4 ulps of libm), so that [`TyreModel::mu_batch`], which the compiler
-    /// vectorises, gives exactly the same values.
+    /// and 4 ulps of libm), so that [`TyreModel::mu_batch`], which vectorises them,
+    /// gives exactly the same values.
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
-        let PaperPacejkaParams { mu_max, b, c, .. } = self.params;
-        Self::kernel(mu_max, b, c, self.e, slip)
+        self.eval(slip)
     }
 
-    /// [`TyreModel::mu`] over the buffer, the coefficients held in registers; the loop
-    /// vectorises and the values are those of `mu`, bit for bit.
+    /// [`TyreModel::mu`] over the buffer, in packs of lanes on the widest SIMD this CPU
+    /// has (`simd.rs`: AVX-512, AVX2 or the build's baseline); the values are those of
+    /// `mu`, bit for bit.
     fn mu_batch(&self, slips: &[f64], _conditions: &TyreConditions, out: &mut [f64]) {
-        let PaperPacejkaParams { mu_max, b, c, .. } = self.params;
-        let e = self.e;
-        for (mu, &slip) in out.iter_mut().zip(slips) {
-            *mu = Self::kernel(mu_max, b, c, e, slip);
-        }
+        simd::map(self, slips, out);
     }
 
     fn peak(&self, _conditions: &TyreConditions) -> f64 {
