@@ -177,9 +177,13 @@ impl LaneKernel for MagicFormula {
     fn eval<T: Real>(&self, slip: T) -> T {
         let MagicFormulaParams { b, c, d, e, s_h, s_v } = self.params;
         let k = T::splat;
-        let bx = (k(b) * (slip + k(s_h))).clamp(-SLIP_LIMIT, SLIP_LIMIT);
-        // B x - E (B x - atan(B x)), written without the cancellation of B x - atan(B x).
-        k(d) * fast_math::sin_within_pi(k(c) * fast_math::atan(k(1.0 - e) * bx + k(e) * fast_math::atan(bx))) + k(s_v)
+        let bx = k(b) * (slip + k(s_h));
+        // The curve is odd in B x: evaluate it at |B x|, held within SLIP_LIMIT, then give
+        // it the sign of B x. The phase B x - E (B x - atan(B x)) is written without the
+        // cancellation of B x - atan(B x); with E <= 1 it is not negative.
+        let a = bx.abs().at_most(SLIP_LIMIT);
+        let phase = k(1.0 - e) * a + k(e) * fast_math::atan_of_non_negative(a);
+        (k(d) * fast_math::sin_of_non_negative(k(c) * fast_math::atan_of_non_negative(phase))).copysign(bx) + k(s_v)
     }
 }
 

@@ -103,8 +103,13 @@ impl LaneKernel for PaperPacejka {
     fn eval<T: Real>(&self, slip: T) -> T {
         let PaperPacejkaParams { mu_max, b, c, .. } = self.params;
         let k = T::splat;
-        let bs = (k(b) * slip).clamp(-SLIP_LIMIT, SLIP_LIMIT);
-        k(mu_max) * fast_math::sin_within_pi(k(c) * fast_math::atan(bs - k(self.e) * (bs - fast_math::atan(bs))))
+        let bs = k(b) * slip;
+        // The formula is odd: evaluate it at |B S|, held within SLIP_LIMIT so that it
+        // cannot overflow to infinity (where inf - inf would give NaN), then give it
+        // the sign of B S. With E <= 1 the phase is not negative.
+        let a = bs.abs().at_most(SLIP_LIMIT);
+        let phase = a - k(self.e) * (a - fast_math::atan_of_non_negative(a));
+        (k(mu_max) * fast_math::sin_of_non_negative(k(c) * fast_math::atan_of_non_negative(phase))).copysign(bs)
     }
 }
 

@@ -38,8 +38,8 @@ pub(crate) trait Real:
     fn abs(self) -> Self;
     /// `f64::copysign` in every lane.
     fn copysign(self, sign: Self) -> Self;
-    /// `f64::clamp` in every lane.
-    fn clamp(self, lo: f64, hi: f64) -> Self;
+    /// `if self > hi { hi } else { self }` in every lane (NaN stays NaN).
+    fn at_most(self, hi: f64) -> Self;
     /// `self > c` in every lane.
     fn gt(self, c: f64) -> Self::Mask;
     /// `if mask { a } else { b }` in every lane.
@@ -61,8 +61,8 @@ impl Real for f64 {
         f64::copysign(self, sign)
     }
     #[inline(always)]
-    fn clamp(self, lo: f64, hi: f64) -> Self {
-        f64::clamp(self, lo, hi)
+    fn at_most(self, hi: f64) -> Self {
+        if self > hi { hi } else { self }
     }
     #[inline(always)]
     fn gt(self, c: f64) -> bool {
@@ -129,8 +129,8 @@ impl<const L: usize> Real for Pack<L> {
         self.zip(sign, f64::copysign)
     }
     #[inline(always)]
-    fn clamp(self, lo: f64, hi: f64) -> Self {
-        self.map(|a| a.clamp(lo, hi))
+    fn at_most(self, hi: f64) -> Self {
+        self.map(|a| a.at_most(hi))
     }
     #[inline(always)]
     fn gt(self, c: f64) -> [bool; L] {
