@@ -9,8 +9,10 @@
 # the size of the criterion benchmark `pacejka-paper/mu_batch/1000000`).
 #
 # NATIVE=1 builds our side with `-C target-cpu=native` (in its own target directory,
-# target/native, so the shared build cache is untouched): numpy picks the machine's
-# SIMD kernels at run time, a Rust build gets them only at compile time.
+# target/native, so the shared build cache is untouched). numpy picks the machine's
+# SIMD kernels at run time; so does the default build of rover-friction's magic
+# formulas (crates/rover-friction/src/tyre/simd.rs), so NATIVE=1 only recompiles the
+# rest for the machine.
 #
 # Counting: `Tire.calculate_forces(Fz, alpha, kappa, friction_circle=False)` evaluates
 # the magic formula twice per element (lateral and longitudinal), so one call on N

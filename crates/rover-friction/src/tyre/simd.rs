@@ -21,8 +21,8 @@
 //!
 //! The batch loop works on packs of `L` values ([`Pack`]) so that several independent
 //! vectors are in flight at once: each value goes through a long chain of dependent
-//! operations (two arctangents of two divisions each, a sine, some 70 operations in
-//! all), and one vector at a time leaves the floating-point units waiting on latency.
+//! operations (two arctangents of two divisions each, then a sine: about 90 operations),
+//! and one vector at a time leaves the floating-point units waiting on latency.
 
 use std::ops::{Add, Div, Mul, Sub};
 
