@@ -189,20 +189,20 @@ impl Figure {
 
 fn validate_panel(panel_index: usize, panel: &Panel) -> Result<(), PlotError> {
     for (axis, range) in [("x", panel.x_range), ("y", panel.y_range)] {
-        if let Some((min, max)) = range {
-            if !(min.is_finite() && max.is_finite() && min <= max) {
-                return Err(PlotError::InvalidRange { panel: panel_index, axis, min, max });
-            }
+        if let Some((min, max)) = range
+            && !(min.is_finite() && max.is_finite() && min <= max)
+        {
+            return Err(PlotError::InvalidRange { panel: panel_index, axis, min, max });
         }
     }
-    if let Some(p) = panel.padding {
-        if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
-            return Err(PlotError::InvalidStyle {
-                what: format!("panel {panel_index}: padding"),
-                value: p,
-                expected: "a fraction in 0..=1",
-            });
-        }
+    if let Some(p) = panel.padding
+        && !(p.is_finite() && (0.0..=1.0).contains(&p))
+    {
+        return Err(PlotError::InvalidStyle {
+            what: format!("panel {panel_index}: padding"),
+            value: p,
+            expected: "a fraction in 0..=1",
+        });
     }
     for s in &panel.series {
         if s.xs.len() != s.ys.len() {
@@ -225,14 +225,14 @@ fn validate_panel(panel_index: usize, panel: &Panel) -> Result<(), PlotError> {
             Mark::Circles(r @ (Radius::Pixels(_) | Radius::Data(_))) => Some(r.value()),
             Mark::Line | Mark::Dashed => None,
         };
-        if let Some(r) = radius {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(PlotError::InvalidStyle {
-                    what: format!("panel {panel_index}, series {:?}: radius", s.name),
-                    value: r,
-                    expected: "a finite radius above 0",
-                });
-            }
+        if let Some(r) = radius
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(PlotError::InvalidStyle {
+                what: format!("panel {panel_index}, series {:?}: radius", s.name),
+                value: r,
+                expected: "a finite radius above 0",
+            });
         }
     }
     Ok(())

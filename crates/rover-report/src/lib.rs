@@ -77,10 +77,10 @@ const SINGLE: [&str; 3] = ["straight-line", "serpentine-2d", "serpentine-3d"];
 pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) -> Result<PaperResults, ReportError> {
     let report = out.join("report.html");
     let mut sweep_scenario = builtin("slope-sweep")?;
-    if options.quick {
-        if let Some(s) = sweep_scenario.sweep.as_mut() {
-            s.step_deg = 10.0;
-        }
+    if options.quick
+        && let Some(s) = sweep_scenario.sweep.as_mut()
+    {
+        s.step_deg = 10.0;
     }
     // Validate everything first: bad input writes nothing.
     for name in SINGLE {
