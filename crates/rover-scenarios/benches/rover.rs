@@ -52,6 +52,8 @@ fn control_period(c: &mut Criterion) {
         ("dopri5", IntegratorConfig::Dopri5(tolerances)),
         ("rosenbrock23-age1", IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 1))),
         ("rosenbrock23-age20", IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 20))),
+        ("rosenbrock23-default", IntegratorConfig::stiff_default()),
+        ("ros2-age50", IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, 50))),
     ];
     let mut group = c.benchmark_group("control-period-slip");
     for (name, integrator) in integrators {
