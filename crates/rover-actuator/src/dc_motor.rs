@@ -154,7 +154,13 @@ impl Actuator for DcMotor {
 
     fn applied_voltage(&self, command: f64) -> f64 {
         let limit = self.params.supply_limit;
-        if command.is_nan() { 0.0 } else { command.clamp(-limit, limit) }
+        // max/min rather than clamp: the limit is validated positive, and clamp's check
+        // of its bounds costs a branch on every evaluation.
+        if command.is_nan() { 0.0 } else { command.max(-limit).min(limit) }
+    }
+
+    fn supply_power(&self, state: &[f64], voltage: f64) -> f64 {
+        self.applied_voltage(voltage) * self.current(state, voltage)
     }
 
     fn derivatives(&self, state: &[f64], voltage: f64, load_torque: f64, derivative: &mut [f64]) {
