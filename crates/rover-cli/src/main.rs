@@ -139,6 +139,7 @@ fn progress_bar(quiet: bool, total: u64) -> Bar {
 fn run_paper(out: &std::path::Path, quiet: bool, quick: bool, force: bool) -> Result<ExitCode, ScenarioError> {
     let progress = progress_bar(quiet, 0);
     let options = rover_report::PaperOptions { quick, force };
+    let started = std::time::Instant::now();
     let results = match rover_report::run_paper(out, &options, &progress) {
         Ok(results) => results,
         Err(error) => {
@@ -156,7 +157,7 @@ fn run_paper(out: &std::path::Path, quiet: bool, quick: bool, force: bool) -> Re
         for claim in &results.claims {
             println!("[{:>7}] {} {}: {}", claim.verdict.word(), claim.section, claim.claim, claim.ours);
         }
-        println!("report: {}", out.join("report.html").display());
+        println!("report: {} ({:.1} s wall)", out.join("report.html").display(), started.elapsed().as_secs_f64());
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -212,9 +213,12 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                     None => 0,
                 };
                 let bar = progress_bar(quiet || points == 0, points);
+                // Wall time is printed, never written: result files must not differ between runs.
+                let started = std::time::Instant::now();
                 let outcome = rover_scenarios::run_to_dir_with(&scenario, kind, &dir, resume, &|slope| {
                     rover_report::Progress::advance(&bar, &format!("{} / {kind} / {slope} deg", scenario.name));
                 })?;
+                let wall_s = started.elapsed().as_secs_f64();
                 if let Some(b) = &bar.0 {
                     b.finish_and_clear();
                 }
@@ -223,7 +227,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                 {
                     let done = rows.iter().filter(|(_, s)| s.completed).count();
                     println!(
-                        "{} / {}: {done} of {} sweep runs completed -> {}",
+                        "{} / {}: {done} of {} sweep runs completed in {wall_s:.3} s wall -> {}",
                         scenario.name,
                         kind,
                         rows.len(),
@@ -233,7 +237,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                 for summary in outcome.summaries() {
                     all_completed &= summary.completed;
                     if !quiet && matches!(outcome, RunOutcome::Single(_)) {
-                        print_summary(summary, &dir);
+                        print_summary(summary, &dir, wall_s);
                     }
                     if let Some(reason) = &summary.failure
                         && matches!(outcome, RunOutcome::Single(_))
@@ -250,7 +254,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_summary(summary: &RunSummary, dir: &std::path::Path) {
+fn print_summary(summary: &RunSummary, dir: &std::path::Path, wall_s: f64) {
     let f = &summary.final_state;
     let waypoints = if summary.waypoints_total > 0 {
         format!(", waypoints {}/{}", summary.waypoints_reached, summary.waypoints_total)
@@ -263,7 +267,7 @@ fn print_summary(summary: &RunSummary, dir: &std::path::Path) {
         summary.friction,
         if summary.completed { "completed" } else { "NOT completed" },
         summary.sim_time_s,
-        summary.wall_time_s,
+        wall_s,
         summary.rhs_evals,
         f.x,
         f.y,

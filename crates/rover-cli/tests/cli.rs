@@ -46,7 +46,6 @@ fn a_shown_scenario_runs_like_the_builtin() {
             "friction",
             "tyre",
             "sim_time_s",
-            "wall_time_s",
             "steps",
             "rhs_evals",
             "completed",
@@ -57,6 +56,7 @@ fn a_shown_scenario_runs_like_the_builtin() {
         ] {
             assert!(summary.contains(key), "{key} missing from {summary}");
         }
+        assert!(!summary.contains("wall"), "no wall-clock time in result files: {summary}");
         assert!(!out_a.join("short").join(friction).join("timeseries.csv.tmp").exists());
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -157,5 +157,64 @@ fn a_second_run_into_the_same_place_is_refused_unless_forced() {
     let mut forced = args.to_vec();
     forced.push("--force");
     assert!(rover(&forced).status.success());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every file under `dir`, by path relative to it, with its bytes.
+fn files(dir: &Path) -> std::collections::BTreeMap<std::path::PathBuf, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(folder) = pending.pop() {
+        for entry in std::fs::read_dir(&folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                out.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn assert_same_files(a: &Path, b: &Path) {
+    let (a, b) = (files(a), files(b));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "the same files");
+    for (path, bytes) in &a {
+        assert!(bytes == &b[path], "{} differs", path.display());
+    }
+}
+
+#[test]
+fn the_same_input_gives_byte_identical_files_at_any_thread_count() {
+    // Results are data: two runs of the same input, and a sweep on 1 or 2 threads, must write
+    // exactly the same bytes (no wall-clock time, no order that depends on scheduling).
+    let dir = temp_dir("identical");
+    std::fs::create_dir_all(&dir).unwrap();
+    let shown = |name: &str| String::from_utf8(rover(&["show", name]).stdout).unwrap();
+    let single = dir.join("single.toml");
+    std::fs::write(&single, shown("straight-line").replace("duration = 40.0", "duration = 1.0")).unwrap();
+    let sweep = dir.join("sweep.toml");
+    let text = shown("slope-sweep")
+        .replace("duration = 200.0", "duration = 2.0")
+        .replace("to_deg = 35.0", "to_deg = 20.0")
+        .replace("step_deg = 1.0", "step_deg = 10.0");
+    std::fs::write(&sweep, text).unwrap();
+    let run = |file: &Path, out: &Path, threads: &str| {
+        let status = Command::new(env!("CARGO_BIN_EXE_rover"))
+            .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+            .env("RAYON_NUM_THREADS", threads)
+            .status()
+            .unwrap();
+        // The short sweep's runs stop at their time limit (exit code 1): results all the same.
+        assert!(matches!(status.code(), Some(0 | 1)), "{}: {status}", file.display());
+    };
+    for (file, name) in [(&single, "single"), (&sweep, "sweep")] {
+        let (a, b) = (dir.join(format!("{name}-a")), dir.join(format!("{name}-b")));
+        run(file, &a, "1");
+        run(file, &b, "2");
+        assert!(files(&a).len() >= 4, "{name}: {:?}", files(&a).keys());
+        assert_same_files(&a, &b);
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,7 +1,5 @@
 //! Running a scenario and summarising the run.
 
-use std::time::Instant;
-
 use rover_gnc::NavState;
 use rover_sim::rover::index;
 use rover_sim::{Simulation, Snapshot};
@@ -61,7 +59,8 @@ pub const TURNING_YAW_RATE: f64 = 0.1;
 /// the spot says nothing about drift.
 pub const MOVING_SPEED: f64 = 0.01;
 
-/// What a run did, written as `summary.json` (documented in `docs/output.md`).
+/// What a run did, written as `summary.json` (documented in `docs/output.md`). It holds
+/// no wall-clock time or other per-run data, so the same input gives the same file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
     /// Scenario name.
@@ -74,8 +73,6 @@ pub struct RunSummary {
     pub integrator: String,
     /// Simulated time reached (s).
     pub sim_time_s: f64,
-    /// Wall-clock time of the run (s).
-    pub wall_time_s: f64,
     /// Control periods completed.
     pub steps: u64,
     /// Integrator steps accepted.
@@ -179,7 +176,6 @@ pub fn run_prepared(
     observer: &mut dyn RunObserver,
 ) -> Result<RunSummary, ScenarioError> {
     let Prepared { simulation: mut sim, mut driver, steps } = prepared;
-    let started = Instant::now();
     let wheels = sim.rover().wheel_count();
     let mut voltages = vec![0.0; wheels];
     let mut max_sideslip: f64 = 0.0;
@@ -246,7 +242,6 @@ pub fn run_prepared(
         tyre: sim.rover().friction().tyre_description(),
         integrator: sim.integrator_name().into(),
         sim_time_s: sim.time(),
-        wall_time_s: started.elapsed().as_secs_f64(),
         steps: (sim.time() / sim.control_period()).round() as u64,
         integrator_steps: stats.steps,
         rejected_steps: stats.rejected,

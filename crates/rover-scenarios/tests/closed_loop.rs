@@ -148,8 +148,7 @@ fn a_resumed_sweep_keeps_finished_runs_and_gives_the_same_table() {
     std::fs::remove_file(dir.join("sweep.csv")).unwrap();
     std::fs::remove_file(summary_path(&dir, 20.0)).unwrap();
     let kept = summary_path(&dir, 10.0);
-    let marked =
-        std::fs::read_to_string(&kept).unwrap().replacen("\"wall_time_s\": ", "\"wall_time_s\": 1234.5, \"_\": ", 1);
+    let marked = std::fs::read_to_string(&kept).unwrap().replacen('{', "{\"_\": \"marked\",", 1);
     std::fs::write(&kept, &marked).unwrap_or(());
     let marked = std::fs::read_to_string(&kept).unwrap();
     run_sweep_with(&scenario, FrictionKind::Torque, &dir, true, &|_| {}).unwrap();
