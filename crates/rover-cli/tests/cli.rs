@@ -90,6 +90,15 @@ fn bad_input_exits_with_2_and_writes_nothing() {
             "rover.wheels[0].tyre.c: must be strictly between 1 and 2, got 0.8",
         ),
         ("negative.toml", scenario.replacen("mass = 2.148", "mass = -1.0", 1), "rover.mass"),
+        (
+            "type.toml",
+            {
+                // The second wheel's resistance.
+                let at = scenario.match_indices("resistance = 4.0").nth(1).unwrap().0;
+                format!("{}resistance = \"x\"{}", &scenario[..at], &scenario[at + 16..])
+            },
+            "rover.wheels[1].motor.resistance: invalid type: string \"x\", expected f64 (line",
+        ),
     ] {
         let file = dir.join(name);
         std::fs::write(&file, text).unwrap();

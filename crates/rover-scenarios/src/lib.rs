@@ -23,6 +23,7 @@ mod config;
 mod error;
 mod input;
 pub mod output;
+mod parse;
 mod run;
 pub mod sweep;
 mod tyres;
@@ -63,57 +64,12 @@ pub fn to_commented_toml(scenario: &Scenario) -> Result<String, ScenarioError> {
 /// Reads a scenario from TOML text; `source_name` names it in errors.
 ///
 /// # Errors
-/// [`ScenarioError::Parse`] with the parser's message on one line (unknown keys included).
+/// [`ScenarioError::Parse`] with one line: the full key path of the value at fault (when
+/// the error is about one), the parser's message, the nearest valid name for an unknown
+/// key or variant, and the line and column: `rover.wheels[2].motor.resistance: invalid
+/// type: string "x", expected f64 (line 105, column 14)`.
 pub fn from_toml(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
-    toml::from_str(text).map_err(|e: toml::de::Error| ScenarioError::Parse {
-        source_name: source_name.to_string(),
-        message: one_line(&e, text),
-    })
-}
-
-/// The parser's message on one line, with the line and column it points at.
-fn one_line(error: &toml::de::Error, text: &str) -> String {
-    let location = error
-        .span()
-        .map(|span| {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!(" (line {line}, column {column})")
-        })
-        .unwrap_or_default();
-    let message = error.message().trim().replace('\n', " ");
-    let hint = suggestion(&message).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
-    format!("{message}{hint}{location}")
-}
-
-/// For serde's "unknown field `X`, expected one of `a`, `b`" the expected name nearest to X.
-fn suggestion(message: &str) -> Option<String> {
-    let rest = message.strip_prefix("unknown field `").or_else(|| message.strip_prefix("unknown variant `"))?;
-    let (unknown, expected) = rest.split_once('`')?;
-    let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(unknown, c), c))
-        .filter(|(d, c)| *d <= (c.len().max(unknown.len()) / 2).max(1))
-        .min()
-        .map(|(_, c)| c.to_string())
-}
-
-/// Levenshtein distance between two short strings.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut previous = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = previous + usize::from(ca != cb);
-            previous = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
-        }
-    }
-    row[b.len()]
+    parse::scenario(text).map_err(|message| ScenarioError::Parse { source_name: source_name.to_string(), message })
 }
 
 /// A built-in name or a path to a TOML file.

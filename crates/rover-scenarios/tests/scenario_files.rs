@@ -1,5 +1,7 @@
 //! Scenarios as data: printing, reading back, and the errors bad files get.
 
+mod common;
+
 use proptest::prelude::*;
 use rover_scenarios::{BUILTIN_NAMES, Discard, FrictionKind, Scenario, builtin, from_toml, prepare, run, to_toml};
 
@@ -16,6 +18,22 @@ fn every_builtin_round_trips_through_toml() {
         let scenario = builtin(name).unwrap();
         let text = to_toml(&scenario).unwrap();
         assert_eq!(from_toml(&text, name).unwrap(), scenario, "{name}");
+    }
+}
+
+#[test]
+fn every_variant_of_every_table_reads_back_and_is_valid() {
+    // Every tyre model, integrator, caster, guidance law, terrain, noise: printed (plain and
+    // commented) and read back it is the same scenario, and it is valid with both models, so
+    // no key that is read is taken for an ignored one.
+    for (label, scenario) in common::coverage_scenarios() {
+        let text = to_toml(&scenario).unwrap();
+        assert_eq!(from_toml(&text, &label).unwrap(), scenario, "{label}");
+        let commented = rover_scenarios::to_commented_toml(&scenario).unwrap();
+        assert_eq!(from_toml(&commented, &label).unwrap(), scenario, "{label}, commented");
+        for kind in FrictionKind::BOTH {
+            rover_scenarios::validate(&scenario, kind).unwrap_or_else(|e| panic!("{label}, {kind}: {e}"));
+        }
     }
 }
 
@@ -37,6 +55,112 @@ fn unknown_keys_are_named() {
     let text = to_toml(&builtin("straight-line").unwrap()).unwrap().replacen("k_y = ", "k_why = ", 1);
     let err = from_toml(&text, "f.toml").unwrap_err().to_string();
     assert!(err.contains("k_why") && err.contains("did you mean `k_y`?") && err.contains("line"), "{err}");
+}
+
+/// `text` with the `nth` (0-based) occurrence of `from` replaced by `to`, and the line it is on.
+fn replace_nth(text: &str, from: &str, nth: usize, to: &str) -> (String, usize) {
+    let (at, _) = text.match_indices(from).nth(nth).unwrap_or_else(|| panic!("no {nth}th `{from}`"));
+    let mut out = text.to_string();
+    out.replace_range(at..at + from.len(), to);
+    (out, text[..at].matches('\n').count() + 1)
+}
+
+#[test]
+fn every_reading_error_names_the_full_key_path_and_the_line() {
+    // Type errors, missing and unknown keys and variants: in plain tables, in arrays of
+    // tables, and inside the tables serde reads whole before it knows their variant (the
+    // tagged `input`, `tyre`, integrators, caster), whose values are found by probing.
+    let straight = to_toml(&builtin("straight-line").unwrap()).unwrap();
+    let serpentine = to_toml(&builtin("serpentine-2d").unwrap()).unwrap();
+    for (text, from, nth, to, expect) in [
+        (&straight, "name = \"straight-line\"", 0, "name = 3", "name: invalid type: integer `3`, expected a string"),
+        (&straight, "mass = 2.148", 0, "mass = \"heavy\"", "rover.mass: invalid type: string \"heavy\", expected f64"),
+        (&straight, "0.0252", 0, "\"a\"", "rover.inertia[1]: invalid type: string \"a\", expected f64"),
+        (
+            &straight,
+            "resistance = 4.0",
+            2,
+            "resistance = \"x\"",
+            "rover.wheels[2].motor.resistance: invalid type: string \"x\", expected f64",
+        ),
+        (&straight, "c = 1.9", 2, "c = \"x\"", "rover.wheels[2].tyre.c: invalid type: string \"x\", expected f64"),
+        (&straight, "c = 1.9", 3, "c = [1.9]", "rover.wheels[3].tyre.c: invalid type: sequence, expected f64"),
+        (&straight, "c = 1.9", 1, "cc = 1.9", "rover.wheels[1].tyre.cc: unknown field `cc`, expected one of"),
+        (
+            &straight,
+            "substeps = 1",
+            0,
+            "substeps = 1.5",
+            "simulation.torque_integrator.substeps: invalid type: floating point `1.5`, expected u32",
+        ),
+        (
+            &straight,
+            "max_jacobian_age = 20",
+            0,
+            "max_jacobian_age = -1",
+            "simulation.slip_integrator.max_jacobian_age: invalid value: integer `-1`, expected u32",
+        ),
+        (
+            &straight,
+            "method = \"rk4\"",
+            0,
+            "method = \"rk5\"",
+            "simulation.torque_integrator.method: unknown variant `rk5`",
+        ),
+        (
+            &straight,
+            "voltage = -6.0",
+            0,
+            "voltage = \"x\"",
+            "input.segments[5].voltage: invalid type: string \"x\", expected f64",
+        ),
+        (&straight, "until = 15.0\n", 0, "", "input.segments[2]: missing field `until`"),
+        (
+            &straight,
+            "vertical_stiffness = 20000.0",
+            0,
+            "vertical_stiffness = true",
+            "rover.slip.caster.vertical_stiffness: invalid type: boolean `true`, expected f64",
+        ),
+        (
+            &serpentine,
+            "kp = 45.0",
+            0,
+            "kp = \"x\"",
+            "input.autopilot.heading_gains.kp: invalid type: string \"x\", expected f64",
+        ),
+        (&serpentine, "x = 4.0", 0, "x = \"a\"", "input.waypoints[3].x: invalid type: string \"a\", expected f64"),
+        (
+            &serpentine,
+            "enabled = true",
+            0,
+            "enabled = 1",
+            "input.autopilot.heading_filter.enabled: invalid type: integer `1`, expected a boolean",
+        ),
+        // serde ignores the keys beside a tag that names a variant without fields.
+        (
+            &straight,
+            "kind = \"flat\"",
+            0,
+            "kind = \"flat\"\nslope_deg = 10.0",
+            "environment.terrain.slope_deg: unknown field `slope_deg`: `kind = \"flat\"` takes no such key",
+        ),
+        (
+            &straight,
+            "kind = \"brush\"\nvertical_stiffness = 20000.0",
+            0,
+            "kind = \"none\"\ntrail = 0.01",
+            "rover.slip.caster.trail: unknown field `trail`: `kind = \"none\"` takes no such key",
+        ),
+    ] {
+        let (bad, line) = replace_nth(text, from, nth, to);
+        let err = from_toml(&bad, "f.toml").unwrap_err().to_string();
+        assert!(err.starts_with(&format!("f.toml: {expect}")), "{to:?}: {err}");
+        // Missing keys point at their table's header, one line up; the rest at their own line
+        // (the last one written).
+        let line = if expect.contains("missing field") { line - 1 } else { line + to.matches('\n').count() };
+        assert!(err.contains(&format!("(line {line}, column")), "{to:?}: {err}, expected line {line}");
+    }
 }
 
 #[test]

@@ -1,0 +1,62 @@
+//! Scenarios that between them hold every key a scenario file can have.
+
+use rover_friction::{CasterOffset, LoadModel};
+use rover_gnc::{GuidanceConfig, NoiseConfig};
+use rover_scenarios::{BUILTIN_NAMES, InputConfig, Scenario, TerrainConfig, builtin, tyre_spec_from_label};
+use rover_sim::{IntegratorConfig, Tolerances};
+
+/// A 3 x 3 height map in a file of its own, for the `height-map` terrain.
+pub fn height_map_file() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rover-coverage-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("heights.csv");
+    std::fs::write(&file, "0.0,0.0,0.0\n0.0,0.01,0.02\n0.0,0.02,0.04\n").unwrap();
+    file
+}
+
+/// The built-in scenarios, then variants with every other variant of every tagged table:
+/// each tyre model (on wheel 2 only, so that paths carry an index other than 0), the
+/// presets, the integrators, the casters, the load model, the guidance laws, navigation
+/// noise and the two other terrains.
+pub fn coverage_scenarios() -> Vec<(String, Scenario)> {
+    let mut out: Vec<(String, Scenario)> =
+        BUILTIN_NAMES.iter().map(|&name| (name.to_string(), builtin(name).unwrap())).collect();
+    let straight = || {
+        let mut s = builtin("straight-line").unwrap();
+        s.duration = 1.0;
+        s
+    };
+    for label in rover_friction::TyreSpec::MODEL_NAMES.iter().copied().chain(["burckhardt:snow", "magic-formula:wet"]) {
+        let mut s = straight();
+        s.rover.wheels[2].tyre = tyre_spec_from_label(label).unwrap();
+        out.push((format!("tyre {label}"), s));
+    }
+    let mut s = straight();
+    s.simulation.slip_integrator = IntegratorConfig::Dopri5(Tolerances::default());
+    s.simulation.torque_integrator = IntegratorConfig::stiff_default();
+    s.rover.slip.caster = CasterOffset::Constant { trail: 0.002 };
+    s.rover.slip.load_model = LoadModel::Compliant;
+    s.environment.terrain = TerrainConfig::InclinedPlane { slope_deg: 5.0, uphill_deg: 30.0 };
+    out.push(("dopri5, constant caster, inclined plane".into(), s));
+    let mut s = straight();
+    s.simulation.slip_integrator = IntegratorConfig::Rk4 { substeps: 4 };
+    s.simulation.torque_integrator = IntegratorConfig::Dopri5(Tolerances::default());
+    s.rover.slip.caster = CasterOffset::None;
+    let file = height_map_file();
+    s.environment.terrain =
+        TerrainConfig::HeightMap { file: file.display().to_string(), origin_x: -1.0, origin_y: -1.0, dx: 1.0, dy: 1.0 };
+    out.push(("rk4, no caster, height map".into(), s));
+    let mut s = builtin("serpentine-2d").unwrap();
+    if let InputConfig::Autopilot { autopilot, .. } = &mut s.input {
+        autopilot.guidance = GuidanceConfig::LookaheadLos { lookahead: 0.4 };
+        autopilot.noise = Some(NoiseConfig {
+            seed: 7,
+            position_std: 0.01,
+            heading_std: 0.01,
+            velocity_std: 0.01,
+            yaw_rate_std: 0.01,
+        });
+    }
+    out.push(("lookahead guidance, noise".into(), s));
+    out
+}
