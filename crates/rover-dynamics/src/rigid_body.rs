@@ -22,12 +22,13 @@ impl RigidBody {
     /// I = [0.0140, 0.0252, 0.0334] kg m^2 (facts.md section 2).
     ///
     /// # Errors
-    /// [`DynamicsError::OutOfRange`] if any value is not finite and positive.
+    /// [`DynamicsError::OutOfRange`] if any value is not finite and positive, naming it as a
+    /// scenario file does: `mass`, `inertia[0]`, `inertia[1]`, `inertia[2]`.
     pub fn new(mass: f64, inertia: [f64; 3]) -> Result<Self, DynamicsError> {
         positive("mass", mass)?;
-        positive("inertia.ix", inertia[0])?;
-        positive("inertia.iy", inertia[1])?;
-        positive("inertia.iz", inertia[2])?;
+        positive("inertia[0]", inertia[0])?;
+        positive("inertia[1]", inertia[1])?;
+        positive("inertia[2]", inertia[2])?;
         Ok(Self { mass, inertia })
     }
 

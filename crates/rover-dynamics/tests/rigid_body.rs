@@ -128,14 +128,14 @@ fn rigid_body_rejects_non_physical_parameters() {
     // value must be named so that a scenario file can be fixed.
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert_eq!(field_of(RigidBody::new(bad, INERTIA)), "mass");
-        assert_eq!(field_of(RigidBody::new(MASS, [bad, INERTIA[1], INERTIA[2]])), "inertia.ix");
-        assert_eq!(field_of(RigidBody::new(MASS, [INERTIA[0], bad, INERTIA[2]])), "inertia.iy");
-        assert_eq!(field_of(RigidBody::new(MASS, [INERTIA[0], INERTIA[1], bad])), "inertia.iz");
+        assert_eq!(field_of(RigidBody::new(MASS, [bad, INERTIA[1], INERTIA[2]])), "inertia[0]");
+        assert_eq!(field_of(RigidBody::new(MASS, [INERTIA[0], bad, INERTIA[2]])), "inertia[1]");
+        assert_eq!(field_of(RigidBody::new(MASS, [INERTIA[0], INERTIA[1], bad])), "inertia[2]");
     }
     let message = RigidBody::new(-2.0, INERTIA).unwrap_err().to_string();
     assert!(message.contains("mass"), "{message}");
     let message = RigidBody::new(MASS, [INERTIA[0], f64::NAN, INERTIA[2]]).unwrap_err().to_string();
-    assert!(message.contains("inertia.iy"), "{message}");
+    assert!(message.contains("inertia[1]"), "{message}");
 }
 
 #[test]

@@ -142,6 +142,24 @@ const KEYS: &[(&str, &str)] = &[
     ("sweep.uphill_deg", "deg from north, clockwise"),
 ];
 
+/// The comment of the key at `path` (array indices are dropped: `rover.wheels[2].radius`
+/// is documented as `rover.wheels.radius`), with its unit and range; `None` for a key
+/// without one. The `tyre` keys documented are those of the default model, `pacejka-paper`.
+#[must_use]
+pub fn key_doc(path: &str) -> Option<&'static str> {
+    let mut plain = String::with_capacity(path.len());
+    let mut in_index = false;
+    for c in path.chars() {
+        match c {
+            '[' => in_index = true,
+            ']' => in_index = false,
+            _ if !in_index => plain.push(c),
+            _ => {}
+        }
+    }
+    lookup(KEYS, &plain)
+}
+
 fn lookup(table: &[(&str, &'static str)], key: &str) -> Option<&'static str> {
     table.iter().find(|(k, _)| *k == key).map(|(_, doc)| *doc)
 }

@@ -143,11 +143,15 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     };
     let rover = builder.friction(friction).build().map_err(|e| at("rover", e))?;
 
-    let (integrator_config, integrator_path) = match kind {
-        FrictionKind::Slip => (&scenario.simulation.slip_integrator, "simulation.slip_integrator"),
-        FrictionKind::Torque => (&scenario.simulation.torque_integrator, "simulation.torque_integrator"),
+    // Both integrators are validated, whichever model runs, so a file is valid or not as a whole.
+    let slip_integrator =
+        scenario.simulation.slip_integrator.build().map_err(|e| at("simulation.slip_integrator", e))?;
+    let torque_integrator =
+        scenario.simulation.torque_integrator.build().map_err(|e| at("simulation.torque_integrator", e))?;
+    let integrator = match kind {
+        FrictionKind::Slip => slip_integrator,
+        FrictionKind::Torque => torque_integrator,
     };
-    let integrator = integrator_config.build().map_err(|e| at(integrator_path, e))?;
 
     let start = &scenario.start;
     for (field, value) in [("start.x", start.x), ("start.y", start.y), ("start.heading_deg", start.heading_deg)] {

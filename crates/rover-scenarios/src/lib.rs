@@ -94,8 +94,10 @@ pub fn load(name_or_path: &str) -> Result<Scenario, ScenarioError> {
 /// # Errors
 /// The first input error.
 pub fn validate(scenario: &Scenario, kind: FrictionKind) -> Result<(), ScenarioError> {
+    // A sweep replaces the terrain at each point; the scenario's own is checked all the same.
+    prepare(scenario, kind)?;
     match &scenario.sweep {
-        None => prepare(scenario, kind).map(|_| ()),
+        None => Ok(()),
         Some(sweep) => {
             for slope in sweep::slopes(sweep)? {
                 prepare(&sweep::at_slope(scenario, sweep, slope), kind)?;

@@ -101,7 +101,9 @@ pub fn run_sweep_with(
         message: "the scenario has no [sweep] section".into(),
     })?;
     let angles = slopes(sweep)?;
-    // Build (and so validate) every point before anything is written; the runs use these.
+    // The scenario itself (its own terrain too, which the points replace), then every point,
+    // built (and so validated) before anything is written; the runs use these.
+    crate::prepare(scenario, kind)?;
     let points = angles
         .iter()
         .map(|&slope| {

@@ -179,7 +179,7 @@ fn with_bad_value(field: usize, value: f64) -> (Scenario, &'static str) {
         }
         1 => {
             s.rover.inertia[2] = value;
-            "rover.inertia.iz"
+            "rover.inertia[2]"
         }
         2 => {
             s.rover.wheels[2].radius = value;

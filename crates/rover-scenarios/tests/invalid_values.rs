@@ -1,0 +1,320 @@
+//! Every number of every scenario file, made invalid one at a time: reading and validating
+//! must fail (never pass, never panic) with an error that names exactly that number's full
+//! key path, its allowed range and the value given.
+//!
+//! The scenarios are the built-ins and variants that between them hold every key a file
+//! can have (`common::coverage_scenarios`). Each is printed as TOML and walked: every
+//! number (floats and integers, in tables, arrays and arrays of tables) is set to NaN,
+//! +inf and -inf in turn and, where `rover show` documents a range for the key (`> 0`,
+//! `>= 0`, `>= 1`, `in (0, 1)`, `in (0, 1]`, `strictly between A and B`), to the range's
+//! edges and beyond, exhaustively; a property test draws a number and an invalid value
+//! for it at random, out-of-range values with random magnitudes.
+
+mod common;
+
+use std::sync::LazyLock;
+
+use proptest::prelude::*;
+use rayon::prelude::*;
+use rover_scenarios::{FrictionKind, Scenario, annotate, from_toml, to_toml, validate};
+use toml::{Table, Value};
+
+/// A number of a scenario file: where it is and what it must be.
+#[derive(Debug, Clone)]
+struct Leaf {
+    scenario: usize,
+    path: String,
+    /// The path as keys and indices, to set the value.
+    steps: Vec<Step>,
+    integer: bool,
+    range: Option<Range>,
+}
+
+#[derive(Debug, Clone)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// The allowed ranges `rover show` documents.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Range {
+    Positive,
+    NonNegative,
+    AtLeastOne,
+    /// `in (0, 1)`.
+    Open01,
+    /// `in (0, 1]`.
+    HalfOpen01,
+    /// `strictly between a and b`.
+    Between(f64, f64),
+}
+
+impl Range {
+    /// The range a key's comment gives, if it gives one this test knows.
+    fn from_doc(doc: &str) -> Option<Self> {
+        if doc.contains("in (0, 1)") {
+            return Some(Self::Open01);
+        }
+        if doc.contains("in (0, 1]") {
+            return Some(Self::HalfOpen01);
+        }
+        if let Some(rest) = doc.split("strictly between ").nth(1) {
+            let mut words = rest.split_whitespace();
+            let a = words.next()?.parse().ok()?;
+            let b = words.nth(1)?.trim_end_matches([',', ')']).parse().ok()?;
+            return Some(Self::Between(a, b));
+        }
+        if doc.contains(">= 1") {
+            return Some(Self::AtLeastOne);
+        }
+        if doc.contains(">= 0") {
+            return Some(Self::NonNegative);
+        }
+        doc.contains("> 0").then_some(Self::Positive)
+    }
+
+    /// Values outside the range, with random magnitudes.
+    fn invalid(self) -> BoxedStrategy<f64> {
+        match self {
+            Self::Positive => prop_oneof![Just(0.0), Just(-0.0), Just(-f64::MIN_POSITIVE), -1e12..-1e-12].boxed(),
+            Self::NonNegative => prop_oneof![Just(-f64::MIN_POSITIVE), -1e12..-1e-12].boxed(),
+            Self::AtLeastOne => prop_oneof![Just(0.0), -1e6..-1.0].boxed(),
+            Self::Open01 => prop_oneof![Just(0.0), Just(1.0), -1e6..0.0, 1.0 + 1e-9..1e6].boxed(),
+            Self::HalfOpen01 => prop_oneof![Just(0.0), -1e6..0.0, 1.0 + 1e-9..1e6].boxed(),
+            Self::Between(a, b) => prop_oneof![Just(a), Just(b), -1e6..a, b + 1e-9..1e6].boxed(),
+        }
+    }
+}
+
+fn display(steps: &[Step]) -> String {
+    let mut out = String::new();
+    for step in steps {
+        match step {
+            Step::Key(key) if out.is_empty() => out.push_str(key),
+            Step::Key(key) => {
+                out.push('.');
+                out.push_str(key);
+            }
+            Step::Index(index) => out.push_str(&format!("[{index}]")),
+        }
+    }
+    out
+}
+
+/// Every number below `value`, in document order.
+fn numbers(value: &Value, steps: &mut Vec<Step>, tyre_model: Option<&str>, out: &mut Vec<(Vec<Step>, bool, bool)>) {
+    match value {
+        Value::Table(table) => {
+            // The tyre keys documented are pacejka-paper's; other models' keys of the same
+            // name (magic-formula's `c`) have ranges of their own.
+            let model = table.get("model").and_then(Value::as_str).or(tyre_model);
+            for (key, v) in table {
+                steps.push(Step::Key(key.clone()));
+                numbers(v, steps, model, out);
+                steps.pop();
+            }
+        }
+        Value::Array(array) => {
+            for (index, v) in array.iter().enumerate() {
+                steps.push(Step::Index(index));
+                numbers(v, steps, tyre_model, out);
+                steps.pop();
+            }
+        }
+        Value::Integer(_) | Value::Float(_) => {
+            let documented = tyre_model.is_none_or(|m| m == "pacejka-paper");
+            out.push((steps.clone(), matches!(value, Value::Integer(_)), documented));
+        }
+        _ => {}
+    }
+}
+
+/// The scenarios, as TOML documents; sweeps cut to three points to keep the test fast.
+static DOCUMENTS: LazyLock<Vec<(String, Table)>> = LazyLock::new(|| {
+    common::coverage_scenarios()
+        .into_iter()
+        .map(|(label, mut scenario)| {
+            if let Some(sweep) = scenario.sweep.as_mut() {
+                sweep.step_deg = (sweep.to_deg - sweep.from_deg) / 2.0;
+            }
+            (label, to_toml(&scenario).unwrap().parse::<Table>().unwrap())
+        })
+        .collect()
+});
+
+static LEAVES: LazyLock<Vec<Leaf>> = LazyLock::new(|| {
+    let mut leaves = Vec::new();
+    for (scenario, (_, doc)) in DOCUMENTS.iter().enumerate() {
+        let mut found = Vec::new();
+        numbers(&Value::Table(doc.clone()), &mut Vec::new(), None, &mut found);
+        for (steps, integer, documented) in found {
+            let path = display(&steps);
+            let range = annotate::key_doc(&path).filter(|_| documented).and_then(Range::from_doc);
+            leaves.push(Leaf { scenario, path, steps, integer, range });
+        }
+    }
+    leaves
+});
+
+/// `doc` with the number at `steps` replaced by `value`.
+fn with_value(doc: &Table, steps: &[Step], value: Value) -> Table {
+    let mut doc = doc.clone();
+    let Some((Step::Key(first), rest)) = steps.split_first() else { panic!("paths start with a key") };
+    let mut slot = doc.get_mut(first).unwrap();
+    for step in rest {
+        slot = match (step, slot) {
+            (Step::Key(key), Value::Table(t)) => t.get_mut(key).unwrap(),
+            (Step::Index(index), Value::Array(a)) => &mut a[*index],
+            _ => panic!("no such path"),
+        };
+    }
+    *slot = value;
+    doc
+}
+
+/// Reads and validates `leaf`'s scenario with `value` in its place: the error must name
+/// exactly the leaf (its path, then `:`), the value given and, for a range error, the range.
+fn check(leaf: &Leaf, value: Value) -> Result<(), String> {
+    let (label, doc) = &DOCUMENTS[leaf.scenario];
+    // As Rust prints it, which is how the errors give it.
+    let shown = match &value {
+        Value::Float(f) => f.to_string(),
+        other => other.to_string(),
+    };
+    let text = toml::to_string(&with_value(doc, &leaf.steps, value)).map_err(|e| e.to_string())?;
+    let context = || format!("{label}: {} = {shown}", leaf.path);
+    let expect_named = |message: &str| -> Result<(), String> {
+        let rest = message
+            .strip_prefix(&format!("{}: ", leaf.path))
+            .ok_or_else(|| format!("{}: the error does not name the key first: {message}", context()))?;
+        if !rest.contains(&shown) {
+            return Err(format!("{}: the error does not give the value: {message}", context()));
+        }
+        Ok(())
+    };
+    let scenario: Scenario = match from_toml(&text, "f.toml") {
+        Ok(scenario) => scenario,
+        // Integers given a float: a type error, named like the range errors.
+        Err(e) => return expect_named(e.to_string().strip_prefix("f.toml: ").unwrap_or_default()),
+    };
+    for kind in FrictionKind::BOTH {
+        match validate(&scenario, kind) {
+            Ok(()) => return Err(format!("{}: accepted with the {kind} model", context())),
+            Err(e) => {
+                if !e.is_input_error() {
+                    return Err(format!("{}: not an input error: {e}", context()));
+                }
+                let message = e.to_string();
+                expect_named(&message)?;
+                if !message.contains("must") {
+                    return Err(format!("{}: no allowed range in: {message}", context()));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+impl Range {
+    /// The edges of the range and a value beyond each.
+    fn edges(self) -> Vec<f64> {
+        match self {
+            Self::Positive => vec![0.0, -0.0, -1.0],
+            Self::NonNegative => vec![-f64::MIN_POSITIVE, -1.0],
+            Self::AtLeastOne => vec![0.0, -1.0],
+            Self::Open01 => vec![0.0, 1.0, -0.5, 1.5],
+            Self::HalfOpen01 => vec![0.0, -0.5, 1.5],
+            Self::Between(a, b) => vec![a, b, a - 1.0, b + 1.0],
+        }
+    }
+}
+
+#[test]
+fn every_number_of_every_file_rejects_nan_infinities_and_its_range_edges_naming_its_path() {
+    // About 8000 reads and validations: on every core.
+    let failures: Vec<String> = LEAVES
+        .par_iter()
+        .flat_map_iter(|leaf| {
+            let edges = leaf.range.map(Range::edges).unwrap_or_default();
+            [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].into_iter().chain(edges).filter_map(move |value| {
+                let value =
+                    if leaf.integer && value.is_finite() { Value::Integer(value as i64) } else { Value::Float(value) };
+                check(leaf, value).err()
+            })
+        })
+        .collect();
+    // The walk must reach the keys a file can hold, nested ones included.
+    for path in [
+        "duration",
+        "rover.inertia[2]",
+        "rover.wheels[3].motor.supply_limit",
+        "rover.wheels[2].tyre.c",
+        "rover.slip.caster.trail",
+        "input.segments[7].until",
+        "input.waypoints[5].y",
+        "input.autopilot.noise.seed",
+        "input.autopilot.guidance.lookahead",
+        "simulation.slip_integrator.max_jacobian_age",
+        "environment.terrain.dx",
+        "sweep.step_deg",
+    ] {
+        assert!(LEAVES.iter().any(|l| l.path == path), "{path} not walked");
+    }
+    assert!(LEAVES.len() > 1000, "{} numbers", LEAVES.len());
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+}
+
+#[test]
+fn documented_ranges_are_known_for_the_keys_that_have_one() {
+    // The property test below checks only keys whose range this test can read from the
+    // comments: those must include the common ones.
+    for (path, range) in [
+        ("rover.mass", Range::Positive),
+        ("rover.inertia[0]", Range::Positive),
+        ("environment.air_density", Range::NonNegative),
+        ("rover.slip.k_y", Range::HalfOpen01),
+        ("simulation.slip_integrator.rtol", Range::Open01),
+        ("simulation.torque_integrator.substeps", Range::AtLeastOne),
+        ("rover.wheels[1].tyre.c", Range::Between(1.0, 2.0)),
+        ("environment.terrain.slope_deg", Range::Between(-90.0, 90.0)),
+        ("simulation.control_period", Range::Positive),
+        ("sweep.step_deg", Range::Positive),
+    ] {
+        let leaf = LEAVES.iter().find(|l| l.path == path).unwrap_or_else(|| panic!("{path}"));
+        assert_eq!(leaf.range, Some(range), "{path}");
+    }
+}
+
+/// A number of some file and a value it must not take: non-finite for any of them, and
+/// out of its documented range for those that document one.
+fn leaf_and_invalid_value() -> impl Strategy<Value = (usize, Value)> {
+    (0..LEAVES.len()).prop_flat_map(|index| {
+        let leaf = &LEAVES[index];
+        let non_finite = prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)];
+        let value: BoxedStrategy<f64> = match leaf.range {
+            Some(range) => prop_oneof![non_finite, range.invalid()].boxed(),
+            None => non_finite.boxed(),
+        };
+        let integer = leaf.integer;
+        (
+            Just(index),
+            value.prop_map(
+                move |v| {
+                    if integer && v.is_finite() { Value::Integer(v.round() as i64) } else { Value::Float(v) }
+                },
+            ),
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn a_random_number_set_out_of_range_is_rejected_naming_its_path((index, value) in leaf_and_invalid_value()) {
+        let leaf = &LEAVES[index];
+        let result = check(leaf, value);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+    }
+}
