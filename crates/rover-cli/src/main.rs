@@ -96,7 +96,10 @@ impl FrictionChoice {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) => return usage_error(&error),
+    };
     match execute(cli.command) {
         Ok(code) => code,
         Err(error) => {
@@ -104,6 +107,29 @@ fn main() -> ExitCode {
             ExitCode::from(if error.is_input_error() { 2 } else { 1 })
         }
     }
+}
+
+/// A command line that clap refuses: one line on stderr and exit code 2, as for any other
+/// bad input (help and version go out as clap prints them).
+fn usage_error(error: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(
+        error.kind(),
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = error.print();
+        return ExitCode::from(if error.use_stderr() { 2 } else { 0 });
+    }
+    let text = error.render().to_string();
+    let mut line = String::new();
+    for part in text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with("For more information")) {
+        if !line.is_empty() {
+            line.push_str(if line.ends_with(':') { " " } else { "; " });
+        }
+        line.push_str(part);
+    }
+    eprintln!("{line}; see --help");
+    ExitCode::from(2)
 }
 
 /// A progress bar on a terminal; nothing otherwise.

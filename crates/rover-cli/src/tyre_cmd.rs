@@ -108,8 +108,8 @@ pub fn run(args: TyreArgs) -> Result<(), TyreError> {
         Some(text) => Some(parse_number("--load", Some(text), 0.0)?),
         None => None,
     };
-    if load.is_some_and(|l| l < 0.0) {
-        return Err(TyreError::input("--load: must be at least 0 N"));
+    if let Some(load) = load.filter(|&l| l < 0.0) {
+        return Err(TyreError::input(format!("--load: must be finite and at least 0, got {load}")));
     }
     let conditions = TyreConditions { load: load.unwrap_or(TyreConditions::REFERENCE.load), speed };
 
@@ -118,7 +118,19 @@ pub fn run(args: TyreArgs) -> Result<(), TyreError> {
         (None, true) => return Err(TyreError::input("give --model NAME, --compare NAME,... or --list")),
         (Some(name), true) => {
             let spec = spec_from_parts(name, args.preset.as_deref(), &args.params)?;
-            vec![(label(&spec), build(&spec)?)]
+            // A range error about a value given with --param names it so.
+            let model = build(&spec).map_err(|error| {
+                let given = error.message.split_once(": ").and_then(|(_, rest)| rest.split_once(": "));
+                match given {
+                    Some((key, rest))
+                        if args.params.iter().any(|p| p.split('=').next().map(str::trim) == Some(key)) =>
+                    {
+                        TyreError::input(format!("--param {key}: {rest}"))
+                    }
+                    _ => error,
+                }
+            })?;
+            vec![(label(&spec), model)]
         }
         (None, false) => {
             if !args.params.is_empty() || args.preset.is_some() {

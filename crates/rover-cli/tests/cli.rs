@@ -108,6 +108,26 @@ fn bad_input_exits_with_2_and_writes_nothing() {
 }
 
 #[test]
+fn command_line_errors_are_one_line_with_exit_code_2() {
+    // What clap refuses (an unknown value, option or command, a missing argument) is bad
+    // input like any other: one line, exit code 2, nothing written.
+    let dir = temp_dir("usage");
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    for (args, expect) in [
+        (vec!["run", "straight-line", "--friction", "nope", "--out", o], "invalid value 'nope' for '--friction"),
+        (vec!["run", "straight-line", "--frction", "slip", "--out", o], "a similar argument exists: '--friction'"),
+        (vec!["run", "--out", o], "<SCENARIO>"),
+        (vec!["run", "straight-line", "--out"], "a value is required for '--out"),
+        (vec!["run", "slope-sweep", "--resume", "--force", "--out", o], "cannot be used with"),
+        (vec!["nope"], "unrecognized subcommand 'nope'"),
+        (vec!["compare", "straight-line", "--friction", "slip,nope", "--out", o], "unknown model `nope`"),
+    ] {
+        assert_bad_input(&args, &out, expect);
+    }
+}
+
+#[test]
 fn compare_writes_a_table_and_figures_and_refuses_to_mix_results() {
     // Two tyres on the slip model plus the torque model: three rows; a second run into the
     // same place must not silently mix with the first.

@@ -118,6 +118,26 @@ fn bad_input_is_one_line_with_exit_code_2() {
         (vec!["tyre", "--model", "linear", "--preset", "dry"], "has no presets"),
         (vec!["tyre", "--model", "burckhardt", "--preset", "lava"], "unknown preset `lava`"),
         (vec!["tyre", "--model", "linear", "--load", "heavy"], "--load"),
+        // Every number of the command line: non-finite and out-of-range values named with the
+        // option, the range and the value given.
+        (vec!["tyre", "--model", "linear", "--load", "-1"], "--load: must be finite and at least 0, got -1"),
+        (vec!["tyre", "--model", "linear", "--load", "inf"], "--load: `inf` is not a finite number"),
+        (vec!["tyre", "--model", "linear", "--load", "NaN"], "--load: `NaN` is not a finite number"),
+        (vec!["tyre", "--model", "lugre", "--speed", "nan"], "--speed: `nan` is not a finite number"),
+        (vec!["tyre", "--model", "lugre", "--speed", "-inf"], "--speed: `-inf` is not a finite number"),
+        (vec!["tyre", "--model", "pacejka-paper", "--param", "b=nan"], "--param b: `nan` is not a finite number"),
+        (
+            vec!["tyre", "--model", "pacejka-paper", "--param", "b=-1"],
+            "--param b: must be finite and greater than 0, got -1",
+        ),
+        (
+            vec!["tyre", "--model", "pacejka-paper", "--param", "c=2"],
+            "--param c: must be strictly between 1 and 2, got 2",
+        ),
+        (vec!["tyre", "--model", "linear", "--slip", "0:inf:0.1"], "FROM, TO and STEP must be finite numbers"),
+        (vec!["tyre", "--model", "linear", "--slip", "nan:1:0.1"], "FROM, TO and STEP must be finite numbers"),
+        (vec!["tyre", "--model", "linear", "--slip", "0:1:-0.1"], "STEP must be greater than 0"),
+        (vec!["tyre", "--model", "linear", "--nope"], "unexpected argument '--nope'"),
         (vec!["tyre", "--compare", "linear,nope", "--plot", f], "unknown tyre model `nope`"),
         (vec!["tyre", "--model", "linear", "--plot", "curve.jpg"], "unsupported figure format"),
         (vec!["tyre"], "--model"),
