@@ -170,11 +170,45 @@ pub fn undocumented_keys(text: &str) -> Vec<String> {
     walk(text).into_iter().filter(|(_, doc)| doc.is_none()).map(|(path, _)| path).collect()
 }
 
+/// For each line of `text`, whether a string value spanning several lines starts on it or
+/// runs through it (a `description` with a line break, printed as `"""..."""`): such a line
+/// is neither a header nor a key, and a comment after it would become part of the string.
+fn in_multiline_string(text: &str) -> Vec<bool> {
+    fn mark(value: &toml::de::DeValue<'_>, span: std::ops::Range<usize>, text: &str, lines: &mut [bool]) {
+        match value {
+            toml::de::DeValue::String(_) => {
+                let raw = text.get(span.clone()).unwrap_or("");
+                if raw.contains('\n') {
+                    let first = text[..span.start].matches('\n').count();
+                    let last = first + raw.matches('\n').count();
+                    lines.iter_mut().take(last + 1).skip(first).for_each(|l| *l = true);
+                }
+            }
+            toml::de::DeValue::Array(array) => {
+                array.iter().for_each(|v| mark(v.get_ref(), v.span(), text, lines));
+            }
+            toml::de::DeValue::Table(table) => {
+                table.values().for_each(|v| mark(v.get_ref(), v.span(), text, lines));
+            }
+            _ => {}
+        }
+    }
+    let mut lines = vec![false; text.lines().count()];
+    if let Ok(root) = toml::de::DeTable::parse(text) {
+        root.get_ref().values().for_each(|v| mark(v.get_ref(), v.span(), text, &mut lines));
+    }
+    lines
+}
+
 /// Each header or key line of `text` with its path and documentation.
 fn walk(text: &str) -> Vec<(String, Option<&'static str>)> {
     let mut table = String::new();
     let mut out = Vec::new();
-    for line in text.lines() {
+    let verbatim = in_multiline_string(text);
+    for (index, line) in text.lines().enumerate() {
+        if verbatim[index] {
+            continue;
+        }
         let trimmed = line.trim();
         if let Some(header) = trimmed.strip_prefix('[') {
             table = header.trim_start_matches('[').trim_end_matches(']').to_string();
@@ -195,9 +229,12 @@ pub fn annotate(text: &str) -> String {
     out.push_str("# A rover scenario. Run it with `rover run FILE`; print any built-in with `rover show NAME`.\n");
     out.push_str("# SI units; angles in radians unless the key ends in _deg. Unknown keys are rejected.\n\n");
     let mut table = String::new();
-    for line in text.lines() {
+    let verbatim = in_multiline_string(text);
+    for (index, line) in text.lines().enumerate() {
         let trimmed = line.trim();
-        if let Some(header) = trimmed.strip_prefix('[') {
+        if verbatim[index] {
+            out.push_str(line);
+        } else if let Some(header) = trimmed.strip_prefix('[') {
             table = header.trim_start_matches('[').trim_end_matches(']').to_string();
             if let Some(doc) = lookup(TABLES, &table) {
                 out.push_str("# ");

@@ -192,10 +192,18 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
 fn terrain(config: &TerrainConfig) -> Result<Box<dyn Terrain>, ScenarioError> {
     Ok(match *config {
         TerrainConfig::HeightMap { ref file, origin_x, origin_y, dx, dy } => {
-            let text = std::fs::read_to_string(file).map_err(|e| ScenarioError::Invalid {
+            // The name is quoted (it may hold any character, a line break too), and only a
+            // regular file is read: a device or a pipe (`/dev/zero`, `/dev/stdin`) never ends.
+            let cannot = |why: String| ScenarioError::Invalid {
                 path: "environment.terrain.file".into(),
-                message: format!("cannot read `{file}`: {e}"),
-            })?;
+                message: format!("cannot read {file:?}: {why}"),
+            };
+            match std::fs::metadata(file) {
+                Ok(meta) if meta.is_file() => {}
+                Ok(_) => return Err(cannot("not a regular file".into())),
+                Err(e) => return Err(cannot(e.to_string())),
+            }
+            let text = std::fs::read_to_string(file).map_err(|e| cannot(e.to_string()))?;
             let map = HeightMap::from_csv_str(&text, [origin_x, origin_y], [dx, dy]).map_err(|e| {
                 let text = e.to_string();
                 match text.split_once(": ") {
@@ -214,7 +222,7 @@ fn terrain(config: &TerrainConfig) -> Result<Box<dyn Terrain>, ScenarioError> {
                     }
                     _ => ScenarioError::Invalid {
                         path: "environment.terrain.file".into(),
-                        message: format!("{file}: {text}"),
+                        message: format!("{file:?}: {text}"),
                     },
                 }
             })?;

@@ -21,6 +21,7 @@ mod build;
 mod builtin;
 mod config;
 mod error;
+pub mod fuzz;
 mod input;
 pub mod output;
 mod parse;

@@ -38,6 +38,19 @@ fn every_variant_of_every_table_reads_back_and_is_valid() {
 }
 
 #[test]
+fn text_with_line_breaks_is_shown_and_read_back_unchanged() {
+    // `rover show` comments each key line; inside a string printed over several lines (a
+    // description with line breaks) that comment became part of the string, and a line
+    // looking like a header or a key got a comment of its own.
+    let mut scenario = builtin("straight-line").unwrap();
+    scenario.description = "two\n[rover.wheels.tyre]\nb = 3\nduration = 1 \"\"\" ''' lines".into();
+    scenario.name = "a = b\n[x]".into();
+    let shown = rover_scenarios::to_commented_toml(&scenario).unwrap();
+    assert_eq!(from_toml(&shown, "shown").unwrap(), scenario, "{shown}");
+    rover_scenarios::fuzz::scenario_file(shown.as_bytes());
+}
+
+#[test]
 fn a_file_and_its_builtin_give_the_same_run() {
     // Same data, same deterministic integration: identical final states.
     let scenario = short("straight-line");

@@ -74,3 +74,20 @@ fn bad_height_maps_are_named() {
     std::fs::remove_file(file).unwrap();
     std::fs::remove_file(good).unwrap();
 }
+
+#[test]
+fn a_height_map_must_be_a_regular_file_and_its_name_stays_on_one_line() {
+    // Reading /dev/zero never ended (until memory ran out); a name with a line break
+    // broke the one-line error.
+    let mut scenario = builtin("straight-line").unwrap();
+    for (file, expect) in [
+        ("/dev/zero", "environment.terrain.file: cannot read \"/dev/zero\": not a regular file"),
+        ("/dev/stdin", "environment.terrain.file: cannot read \"/dev/stdin\": not a regular file"),
+        (".", "environment.terrain.file: cannot read \".\": not a regular file"),
+        ("no\nsuch.csv", "environment.terrain.file: cannot read \"no\\nsuch.csv\": "),
+    ] {
+        scenario.environment.terrain = map(std::path::Path::new(file));
+        let err = prepare(&scenario, FrictionKind::Slip).unwrap_err().to_string();
+        assert!(err.starts_with(expect) && !err.contains('\n'), "{file:?}: {err}");
+    }
+}
