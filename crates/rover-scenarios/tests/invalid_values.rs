@@ -318,3 +318,44 @@ proptest! {
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 }
+
+#[test]
+fn ranges_that_depend_on_another_key_name_the_key_and_its_value() {
+    // Not drawn at random above: each rule broken once, by its key.
+    let set = |name: &str, edits: &[(&str, &str)]| -> String {
+        let mut text = to_toml(&rover_scenarios::builtin(name).unwrap()).unwrap();
+        for (from, to) in edits {
+            assert!(text.contains(from), "{from}");
+            text = text.replacen(from, to, 1);
+        }
+        let scenario = from_toml(&text, "f.toml").unwrap();
+        let errors: Vec<String> =
+            FrictionKind::BOTH.iter().map(|&kind| validate(&scenario, kind).unwrap_err().to_string()).collect();
+        assert_eq!(errors[0], errors[1]);
+        errors[0].clone()
+    };
+    for (name, edits, expect) in [
+        (
+            "straight-line",
+            &[("max_step = 0.01", "max_step = 0.000000000001")][..],
+            "simulation.slip_integrator.max_step:",
+        ),
+        ("straight-line", &[("duration = 40.0", "duration = 40.015")], "duration: must be a whole number"),
+        (
+            "straight-line",
+            &[("until = 20.0", "until = 12.0")],
+            "input.segments[3].until: must be finite and greater than the previous",
+        ),
+        ("straight-line", &[("y = -0.1245", "y = 0.0")], "rover.wheels[0].y: must be finite and not 0"),
+        (
+            "serpentine-2d",
+            &[("control_period = 0.01\nacceptance_radius", "control_period = 0.02\nacceptance_radius")],
+            "input.autopilot.control_period: must equal simulation.control_period (0.01), got 0.02",
+        ),
+        ("slope-sweep", &[("to_deg = 35.0", "to_deg = -1.0")], "sweep.to_deg: must be at least sweep.from_deg"),
+        ("slope-sweep", &[("step_deg = 1.0", "step_deg = 0.001")], "sweep.step_deg: must give at most 10 000 runs"),
+    ] {
+        let err = set(name, edits);
+        assert!(err.starts_with(expect), "{name} {edits:?}: {err}");
+    }
+}
