@@ -143,11 +143,15 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     };
     let rover = builder.friction(friction).build().map_err(|e| at("rover", e))?;
 
-    let (integrator_config, integrator_path) = match kind {
-        FrictionKind::Slip => (&scenario.simulation.slip_integrator, "simulation.slip_integrator"),
-        FrictionKind::Torque => (&scenario.simulation.torque_integrator, "simulation.torque_integrator"),
+    // Both integrators are validated, whichever model runs, so a file is valid or not as a whole.
+    let slip_integrator =
+        scenario.simulation.slip_integrator.build().map_err(|e| at("simulation.slip_integrator", e))?;
+    let torque_integrator =
+        scenario.simulation.torque_integrator.build().map_err(|e| at("simulation.torque_integrator", e))?;
+    let integrator = match kind {
+        FrictionKind::Slip => slip_integrator,
+        FrictionKind::Torque => torque_integrator,
     };
-    let integrator = integrator_config.build().map_err(|e| at(integrator_path, e))?;
 
     let start = &scenario.start;
     for (field, value) in [("start.x", start.x), ("start.y", start.y), ("start.heading_deg", start.heading_deg)] {
@@ -188,10 +192,18 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
 fn terrain(config: &TerrainConfig) -> Result<Box<dyn Terrain>, ScenarioError> {
     Ok(match *config {
         TerrainConfig::HeightMap { ref file, origin_x, origin_y, dx, dy } => {
-            let text = std::fs::read_to_string(file).map_err(|e| ScenarioError::Invalid {
+            // The name is quoted (it may hold any character, a line break too), and only a
+            // regular file is read: a device or a pipe (`/dev/zero`, `/dev/stdin`) never ends.
+            let cannot = |why: String| ScenarioError::Invalid {
                 path: "environment.terrain.file".into(),
-                message: format!("cannot read `{file}`: {e}"),
-            })?;
+                message: format!("cannot read {file:?}: {why}"),
+            };
+            match std::fs::metadata(file) {
+                Ok(meta) if meta.is_file() => {}
+                Ok(_) => return Err(cannot("not a regular file".into())),
+                Err(e) => return Err(cannot(e.to_string())),
+            }
+            let text = std::fs::read_to_string(file).map_err(|e| cannot(e.to_string()))?;
             let map = HeightMap::from_csv_str(&text, [origin_x, origin_y], [dx, dy]).map_err(|e| {
                 let text = e.to_string();
                 match text.split_once(": ") {
@@ -210,7 +222,7 @@ fn terrain(config: &TerrainConfig) -> Result<Box<dyn Terrain>, ScenarioError> {
                     }
                     _ => ScenarioError::Invalid {
                         path: "environment.terrain.file".into(),
-                        message: format!("{file}: {text}"),
+                        message: format!("{file:?}: {text}"),
                     },
                 }
             })?;
