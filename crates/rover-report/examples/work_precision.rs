@@ -106,7 +106,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 IntegratorConfig::Dopri5(t) => format!("rtol = {:e}", t.rtol),
                 IntegratorConfig::Rosenbrock23(s) | IntegratorConfig::Ros2(s) => format!("rtol = {:e}", s.rtol),
             };
-            csv.push_str(&format!("{label},{setting},{wall},{evals},{position:e},{velocity:e}\n"));
+            csv.push_str(&format!("\"{label}\",{setting},{wall},{evals},{position:e},{velocity:e}\n"));
             println!(
                 "{label:38} {setting:18} {:8.2} ms {evals:9} evals  position {position:9.2e} m  velocity {velocity:9.2e} m/s",
                 1e3 * wall
