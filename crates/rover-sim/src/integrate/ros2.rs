@@ -1,5 +1,4 @@
-use super::rosenbrock::{combine, next_step};
-use super::stage_matrix::StageMatrix;
+use super::stage_matrix::{StageMatrix, combine, next_step};
 use super::{AdvanceStats, Integrator, OdeSystem, Tolerances, ensure_len, plan_step};
 use crate::SimError;
 
@@ -131,10 +130,7 @@ impl Integrator for Ros2 {
             } else {
                 stats.rejected += 1;
                 rejected_in_a_row += 1;
-                if self.matrix.age() > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
-                    self.matrix.expire();
-                }
-                h = step * if err.is_finite() { factor.min(0.9) } else { 0.2 };
+                h = self.matrix.after_rejection(rejected_in_a_row, step, err, factor);
                 if h < tol.min_step {
                     return Err(SimError::StepSizeTooSmall { time, integrator: "ros2", step: h });
                 }

@@ -1,4 +1,4 @@
-use super::stage_matrix::StageMatrix;
+use super::stage_matrix::{StageMatrix, combine, next_step};
 use super::{AdvanceStats, Integrator, OdeSystem, Tolerances, ensure_len, plan_step};
 use crate::SimError;
 
@@ -36,9 +36,6 @@ pub struct Rosenbrock23 {
 
 const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
 const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
-/// Step growth below this factor is not taken, so that `W` can be reused (as in Hairer
-/// and Wanner's RADAU5, which keeps `h` for growth factors in `[1, 1.2]`).
-pub(crate) const GROWTH_HYSTERESIS: f64 = 1.2;
 
 impl Rosenbrock23 {
     /// An integrator with the given (validated) tolerances that refreshes its Jacobian
@@ -145,13 +142,7 @@ impl Integrator for Rosenbrock23 {
             } else {
                 stats.rejected += 1;
                 rejected_in_a_row += 1;
-                if self.matrix.age() > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
-                    // A reused Jacobian may be what failed: after a first rejection the
-                    // smaller step usually succeeds (the input changed, or the dynamics
-                    // turned); if it fails again, refresh before shrinking further.
-                    self.matrix.expire();
-                }
-                h = step * if err.is_finite() { factor.min(0.9) } else { 0.2 };
+                h = self.matrix.after_rejection(rejected_in_a_row, step, err, factor);
                 if h < tol.min_step {
                     return Err(SimError::StepSizeTooSmall { time, integrator: "rosenbrock23", step: h });
                 }
@@ -159,25 +150,5 @@ impl Integrator for Rosenbrock23 {
         }
         self.step = h;
         Ok(stats)
-    }
-}
-
-/// The step after an accepted `step` whose error suggests `factor`: shrunk at once,
-/// grown only past [`GROWTH_HYSTERESIS`] and not from a step shortened to end on the
-/// control instant (`last`), where the proposal `h` stands.
-pub(crate) fn next_step(step: f64, factor: f64, last: bool, h: f64, max_step: f64) -> f64 {
-    if factor < 1.0 {
-        step * factor
-    } else if !last && factor > GROWTH_HYSTERESIS {
-        (step * factor).min(max_step)
-    } else {
-        h
-    }
-}
-
-/// `out = x + a y`, element by element.
-pub(crate) fn combine(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
-    for (o, (&xi, &yi)) in out.iter_mut().zip(x.iter().zip(y)) {
-        *o = xi + a * yi;
     }
 }

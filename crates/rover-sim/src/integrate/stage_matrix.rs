@@ -11,6 +11,9 @@ use crate::SimError;
 /// less. It saves refactorising for the step that is shortened to end on a control
 /// instant, and for the rounding of the period.
 const W_REUSE: f64 = 0.5;
+/// Step growth below this factor is not taken, so that `W` can be reused (as in Hairer
+/// and Wanner's RADAU5, which keeps `h` for growth factors in `[1, 1.2]`).
+const GROWTH_HYSTERESIS: f64 = 1.2;
 
 /// Jacobian, time derivative and factorised stage matrix of one integrator.
 #[derive(Debug, Clone)]
@@ -67,11 +70,6 @@ impl StageMatrix {
     /// True when the Jacobian is due for a refresh.
     pub(crate) fn is_stale(&self) -> bool {
         self.age >= self.max_age
-    }
-
-    /// Steps accepted with the current Jacobian.
-    pub(crate) fn age(&self) -> u32 {
-        self.age
     }
 
     /// Counts an accepted step.
@@ -155,6 +153,18 @@ impl StageMatrix {
         Ok(())
     }
 
+    /// The step to try after a rejected `step` whose scaled error `err` suggests `factor`:
+    /// shrunk by at least 10 % (to a fifth for a non-finite error). A reused Jacobian may
+    /// be what failed: after a first rejection the smaller step usually succeeds (the
+    /// input changed, or the dynamics turned); after a second in a row (`rejected_in_a_row`)
+    /// the next step refreshes it.
+    pub(crate) fn after_rejection(&mut self, rejected_in_a_row: u32, step: f64, err: f64, factor: f64) -> f64 {
+        if self.age > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
+            self.expire();
+        }
+        step * if err.is_finite() { factor.min(0.9) } else { 0.2 }
+    }
+
     /// Solves `W x = b` in place with the current factors.
     pub(crate) fn solve(&self, b: &mut [f64]) {
         let n = self.pivots.len();
@@ -163,5 +173,25 @@ impl StageMatrix {
         } else {
             lu::solve_by_columns(&self.w_columns, n, &self.pivots, b);
         }
+    }
+}
+
+/// The step after an accepted `step` whose error suggests `factor`: shrunk at once,
+/// grown only past [`GROWTH_HYSTERESIS`] and not from a step shortened to end on the
+/// control instant (`last`), where the proposal `h` stands.
+pub(crate) fn next_step(step: f64, factor: f64, last: bool, h: f64, max_step: f64) -> f64 {
+    if factor < 1.0 {
+        step * factor
+    } else if !last && factor > GROWTH_HYSTERESIS {
+        (step * factor).min(max_step)
+    } else {
+        h
+    }
+}
+
+/// `out = x + a y`, element by element.
+pub(crate) fn combine(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
+    for (o, (&xi, &yi)) in out.iter_mut().zip(x.iter().zip(y)) {
+        *o = xi + a * yi;
     }
 }
