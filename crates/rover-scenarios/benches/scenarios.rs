@@ -1,8 +1,8 @@
 //! Whole scenarios, integration included (docs/performance.md): simulated seconds per
 //! wall-clock second is 40 s / the straight-line time, 80 s / the serpentine time.
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use rover_scenarios::{Discard, FrictionKind, builtin, run};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use rover_scenarios::{Discard, Driver, FrictionKind, Prepared, builtin, prepare, run};
 
 fn scenarios(c: &mut Criterion) {
     let mut group = c.benchmark_group("scenario");
@@ -19,5 +19,32 @@ fn scenarios(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, scenarios);
+/// The integration alone, as issue 6's first target defines it: the open-loop straight line
+/// stepped period by period with its voltages, built outside the timing, no snapshots.
+fn integration(c: &mut Criterion) {
+    let mut group = c.benchmark_group("integration");
+    group.sample_size(20);
+    let scenario = builtin("straight-line").unwrap();
+    for kind in FrictionKind::BOTH {
+        group.bench_function(format!("straight-line/{kind}"), |b| {
+            b.iter_batched(
+                || prepare(&scenario, kind).unwrap(),
+                |Prepared { simulation: mut sim, driver, steps }| {
+                    let Driver::Schedule(schedule) = driver else { unreachable!("the straight line is open loop") };
+                    let mut voltages = vec![0.0; sim.rover().wheel_count()];
+                    for _ in 0..steps {
+                        schedule.voltages_at(sim.time(), &mut voltages);
+                        sim.set_voltages(&voltages).unwrap();
+                        sim.step().unwrap();
+                    }
+                    sim
+                },
+                BatchSize::PerIteration,
+            );
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, scenarios, integration);
 criterion_main!(benches);
