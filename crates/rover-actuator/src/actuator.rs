@@ -35,4 +35,26 @@ pub trait Actuator: Send + Sync + Debug {
         let applied = self.applied_voltage(voltage);
         applied * self.current(state, voltage)
     }
+
+    /// [`Actuator::omega`], [`Actuator::current`] and [`Actuator::supply_power`] at once:
+    /// the rover needs all three from every actuator at every evaluation, and one call
+    /// lets an implementation share the work (the saturated voltage, the current).
+    fn outputs(&self, state: &[f64], voltage: f64) -> ActuatorOutputs {
+        ActuatorOutputs {
+            omega: self.omega(state),
+            current: self.current(state, voltage),
+            supply_power: self.supply_power(state, voltage),
+        }
+    }
+}
+
+/// What the rest of the rover reads from an actuator at one state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ActuatorOutputs {
+    /// Shaft (wheel) speed (rad/s).
+    pub omega: f64,
+    /// Armature current (A).
+    pub current: f64,
+    /// Electrical power drawn from the supply (W).
+    pub supply_power: f64,
 }

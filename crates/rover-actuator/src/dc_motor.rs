@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Actuator, ActuatorError};
+use crate::{Actuator, ActuatorError, ActuatorOutputs};
 
 /// Parameters of a DC motor, referred to the wheel shaft.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -161,6 +161,17 @@ impl Actuator for DcMotor {
 
     fn supply_power(&self, state: &[f64], voltage: f64) -> f64 {
         self.applied_voltage(voltage) * self.current(state, voltage)
+    }
+
+    fn outputs(&self, state: &[f64], voltage: f64) -> ActuatorOutputs {
+        let applied = self.applied_voltage(voltage);
+        let omega = state[0];
+        let current = if self.has_inductance() {
+            state[1]
+        } else {
+            (applied - self.params.back_emf_constant * omega) / self.params.resistance
+        };
+        ActuatorOutputs { omega, current, supply_power: applied * current }
     }
 
     fn derivatives(&self, state: &[f64], voltage: f64, load_torque: f64, derivative: &mut [f64]) {

@@ -228,6 +228,26 @@ proptest! {
     }
 
     #[test]
+    fn outputs_at_once_are_the_separate_queries(
+        omega in -40.0..40.0f64,
+        current in -5.0..5.0f64,
+        voltage in prop_oneof![-30.0..30.0f64, Just(f64::NAN)],
+        inductive: bool,
+    ) {
+        // The rover asks for speed, current and supply power in one call; the motor's
+        // shared computation must give exactly what the three queries give, with and
+        // without inductance, inside and beyond the supply limit, and for a NaN command.
+        let params = if inductive { LYNX } else { DcMotorParams { inductance: 0.0, ..LYNX } };
+        let motor = DcMotor::new(params).unwrap();
+        let state = [omega, current];
+        let state = &state[..motor.state_len()];
+        let outputs = motor.outputs(state, voltage);
+        prop_assert_eq!(outputs.omega.to_bits(), motor.omega(state).to_bits());
+        prop_assert_eq!(outputs.current.to_bits(), motor.current(state, voltage).to_bits());
+        prop_assert_eq!(outputs.supply_power.to_bits(), motor.supply_power(state, voltage).to_bits());
+    }
+
+    #[test]
     fn invalid_parameters_are_named(field in 0usize..8, bad in invalid_value(), negative in -1e6..-1e-12f64) {
         // A motor with no resistance, no inertia or negative friction has no
         // physical meaning (infinite current, infinite acceleration, energy

@@ -429,10 +429,10 @@ impl OdeSystem for Rover {
 
         let mut power = 0.0;
         for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
-            let motor_state = &x[start..end];
-            self.wheel_speed[k] = wheel.motor.omega(motor_state);
-            self.motor_current[k] = wheel.motor.current(motor_state, self.voltages[k]);
-            power += wheel.motor.supply_power(motor_state, self.voltages[k]);
+            let outputs = wheel.motor.outputs(&x[start..end], self.voltages[k]);
+            self.wheel_speed[k] = outputs.omega;
+            self.motor_current[k] = outputs.current;
+            power += outputs.supply_power;
         }
 
         let m = self.body.mass();
