@@ -117,7 +117,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ys.push(error.log10());
             }
         }
-        panel = panel.series(Series::line(label, &xs, &ys));
+        // Dashed for ROS2, so that no two curves share a colour and a style.
+        let series =
+            if label.starts_with("ROS2") { Series::dashed(label, &xs, &ys) } else { Series::line(label, &xs, &ys) };
+        panel = panel.series(series);
     }
     std::fs::write(dir.join(format!("work_precision_{name}.csv")), csv)?;
     let figure = Figure::new(1000, 650).panel(panel);
