@@ -84,7 +84,7 @@ impl Integrator for Ros2 {
         let mut stats = AdvanceStats::default();
         let mut time = t;
         let mut h = self.step.min(tol.max_step);
-        let mut rejected_in_a_row = 0_u32;
+        self.matrix.begin_interval();
         let mut f0_current = false;
         while time < end {
             if !f0_current {
@@ -96,7 +96,7 @@ impl Integrator for Ros2 {
                 stats.rhs_evals += self.matrix.refresh(system, time, x, &self.f0)?;
                 stats.jacobians += 1;
             }
-            let (step, last) = plan_step(time, h, end, tol.max_step, rejected_in_a_row == 0);
+            let (step, last) = plan_step(time, h, end, tol.max_step, self.matrix.may_stretch());
             self.matrix.prepare(step, time, "ros2")?;
             let gh = GAMMA * step;
             combine(&mut self.k1, &self.f0, gh, self.matrix.time_derivative());
@@ -120,7 +120,6 @@ impl Integrator for Ros2 {
             // The estimate is of the first-order solution: the error scales with h^2.
             let factor = if err > 0.0 { (0.9 / err.sqrt()).clamp(0.2, 5.0) } else { 5.0 };
             if err <= 1.0 && err.is_finite() {
-                rejected_in_a_row = 0;
                 x.copy_from_slice(&self.next);
                 f0_current = false;
                 time = if last { end } else { time + step };
@@ -129,8 +128,7 @@ impl Integrator for Ros2 {
                 h = next_step(step, factor, last, h, tol.max_step);
             } else {
                 stats.rejected += 1;
-                rejected_in_a_row += 1;
-                h = self.matrix.after_rejection(rejected_in_a_row, step, err, factor);
+                h = self.matrix.after_rejection(step, err, factor);
                 if h < tol.min_step {
                     return Err(SimError::StepSizeTooSmall { time, integrator: "ros2", step: h });
                 }

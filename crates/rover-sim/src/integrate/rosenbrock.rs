@@ -99,13 +99,13 @@ impl Integrator for Rosenbrock23 {
         system.rhs(time, x, &mut self.f0)?;
         stats.rhs_evals += 1;
         let mut h = self.step.min(tol.max_step);
-        let mut rejected_in_a_row = 0_u32;
+        self.matrix.begin_interval();
         while time < end {
             if self.matrix.is_stale() {
                 stats.rhs_evals += self.matrix.refresh(system, time, x, &self.f0)?;
                 stats.jacobians += 1;
             }
-            let (step, last) = plan_step(time, h, end, tol.max_step, rejected_in_a_row == 0);
+            let (step, last) = plan_step(time, h, end, tol.max_step, self.matrix.may_stretch());
             self.matrix.prepare(step, time, "rosenbrock23")?;
             combine(&mut self.k1, &self.f0, step * D, self.matrix.time_derivative());
             self.matrix.solve(&mut self.k1);
@@ -132,7 +132,6 @@ impl Integrator for Rosenbrock23 {
             let err = tol.error_norm(&self.k3, x, &self.next);
             let factor = if err > 0.0 { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
             if err <= 1.0 && err.is_finite() {
-                rejected_in_a_row = 0;
                 x.copy_from_slice(&self.next);
                 std::mem::swap(&mut self.f0, &mut self.f2);
                 time = if last { end } else { time + step };
@@ -141,8 +140,7 @@ impl Integrator for Rosenbrock23 {
                 h = next_step(step, factor, last, h, tol.max_step);
             } else {
                 stats.rejected += 1;
-                rejected_in_a_row += 1;
-                h = self.matrix.after_rejection(rejected_in_a_row, step, err, factor);
+                h = self.matrix.after_rejection(step, err, factor);
                 if h < tol.min_step {
                     return Err(SimError::StepSizeTooSmall { time, integrator: "rosenbrock23", step: h });
                 }

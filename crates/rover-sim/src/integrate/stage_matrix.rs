@@ -21,6 +21,8 @@ pub(crate) struct StageMatrix {
     gamma: f64,
     max_age: u32,
     age: u32,
+    /// Rejected steps since the last accepted one.
+    rejected_in_a_row: u32,
     factored_step: f64,
     jacobian: Vec<f64>,
     time_derivative: Vec<f64>,
@@ -42,6 +44,7 @@ impl StageMatrix {
             gamma,
             max_age,
             age: max_age,
+            rejected_in_a_row: 0,
             factored_step: f64::NAN,
             jacobian: Vec::new(),
             time_derivative: Vec::new(),
@@ -72,9 +75,21 @@ impl StageMatrix {
         self.age >= self.max_age
     }
 
+    /// Starts an interval of steps: no rejection yet.
+    pub(crate) fn begin_interval(&mut self) {
+        self.rejected_in_a_row = 0;
+    }
+
+    /// False right after a rejection, when the next step must not be stretched (or the
+    /// rejected step would come back).
+    pub(crate) fn may_stretch(&self) -> bool {
+        self.rejected_in_a_row == 0
+    }
+
     /// Counts an accepted step.
     pub(crate) fn accepted(&mut self) {
         self.age += 1;
+        self.rejected_in_a_row = 0;
     }
 
     /// Asks for a refresh before the next step.
@@ -156,10 +171,11 @@ impl StageMatrix {
     /// The step to try after a rejected `step` whose scaled error `err` suggests `factor`:
     /// shrunk by at least 10 % (to a fifth for a non-finite error). A reused Jacobian may
     /// be what failed: after a first rejection the smaller step usually succeeds (the
-    /// input changed, or the dynamics turned); after a second in a row (`rejected_in_a_row`)
-    /// the next step refreshes it.
-    pub(crate) fn after_rejection(&mut self, rejected_in_a_row: u32, step: f64, err: f64, factor: f64) -> f64 {
-        if self.age > 0 && (rejected_in_a_row > 1 || !err.is_finite()) {
+    /// input changed, or the dynamics turned); after a second in a row the next step
+    /// refreshes it.
+    pub(crate) fn after_rejection(&mut self, step: f64, err: f64, factor: f64) -> f64 {
+        self.rejected_in_a_row += 1;
+        if self.age > 0 && (self.rejected_in_a_row > 1 || !err.is_finite()) {
             self.expire();
         }
         step * if err.is_finite() { factor.min(0.9) } else { 0.2 }
