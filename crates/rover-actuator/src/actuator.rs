@@ -36,6 +36,15 @@ pub trait Actuator: Send + Sync + Debug {
         applied * self.current(state, voltage)
     }
 
+    /// True when [`Actuator::omega`] and [`Actuator::current`] do not depend on the command
+    /// voltage, which then enters only the derivatives and the supply power (a motor whose
+    /// current is a state). The rover then answers a voltage change at an evaluated state
+    /// by recomputing the actuators alone: the friction model sees only speeds and
+    /// currents. The default, `false`, is always correct; `true` must be exact.
+    fn outputs_ignore_voltage(&self) -> bool {
+        false
+    }
+
     /// [`Actuator::omega`], [`Actuator::current`] and [`Actuator::supply_power`] at once:
     /// the rover needs all three from every actuator at every evaluation, and one call
     /// lets an implementation share the work (the saturated voltage, the current).

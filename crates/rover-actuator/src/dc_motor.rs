@@ -163,6 +163,11 @@ impl Actuator for DcMotor {
         self.applied_voltage(voltage) * self.current(state, voltage)
     }
 
+    /// With inductance the current is a state; without, it is `(V - Ke omega) / R`.
+    fn outputs_ignore_voltage(&self) -> bool {
+        self.has_inductance()
+    }
+
     fn outputs(&self, state: &[f64], voltage: f64) -> ActuatorOutputs {
         let applied = self.applied_voltage(voltage);
         let omega = state[0];

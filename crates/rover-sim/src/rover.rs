@@ -275,11 +275,35 @@ impl Rover {
         for &v in voltages {
             check("voltage", v, "finite", |_| true)?;
         }
-        if self.voltages.iter().zip(voltages).any(|(a, b)| a.to_bits() != b.to_bits()) {
-            self.last.valid = false;
-        }
+        let changed = self.voltages.iter().zip(voltages).any(|(a, b)| a.to_bits() != b.to_bits());
         self.voltages.copy_from_slice(voltages);
+        if changed && self.last.valid {
+            // The friction model sees speeds and currents, not voltages: when no actuator
+            // output depends on the voltage, only the actuators' rows of the last
+            // evaluation change. A closed loop sets new voltages every control period at
+            // the state it just evaluated, so this saves one evaluation per period.
+            if self.wheels.iter().all(|w| w.motor.outputs_ignore_voltage()) {
+                self.update_actuator_rows();
+            } else {
+                self.last.valid = false;
+            }
+        }
         Ok(())
+    }
+
+    /// Recomputes the actuator and supplied-energy rows of the last evaluation under the
+    /// current voltages, as [`OdeSystem::rhs`] computes them (bit for bit), with the load
+    /// torques of the stored contact.
+    fn update_actuator_rows(&mut self) {
+        let (state, derivative) = (&self.last.state, &mut self.last.derivative);
+        let mut power = 0.0;
+        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
+            let (x, voltage) = (&state[start..end], self.voltages[k]);
+            power += wheel.motor.outputs(x, voltage).supply_power;
+            let load = self.contact.wheels[k].load_torque;
+            wheel.motor.derivatives(x, voltage, load, &mut derivative[start..end]);
+        }
+        derivative[index::ENERGY] = power;
     }
 
     /// The commanded voltages.
@@ -364,7 +388,8 @@ impl Rover {
     }
 
     /// Right-hand-side evaluations computed so far, for cost accounting: calls answered
-    /// from the last evaluation at the same state and inputs are not counted.
+    /// from the last evaluation at the same state and inputs are not counted, nor are
+    /// voltage changes answered by recomputing the actuators alone.
     #[must_use]
     pub fn evaluations(&self) -> u64 {
         self.evaluations

@@ -195,6 +195,50 @@ fn a_reused_evaluation_is_the_fresh_one() {
 }
 
 #[test]
+fn a_voltage_change_updates_the_motors_alone_and_exactly() {
+    // A new voltage at the last evaluated state is answered by recomputing the motors'
+    // rows, without evaluating the friction model again, when the motors' currents are
+    // states; without inductance the current depends on the voltage and the rover must
+    // evaluate afresh. Either way the result is bit for bit a fresh rover's.
+    use rover_actuator::{DcMotor, DcMotorParams};
+    use rover_sim::OdeSystem;
+    for inductance in [0.1, 0.0] {
+        let motor = || Box::new(DcMotor::new(DcMotorParams { inductance, ..DcMotorParams::LYNXMOTION }).unwrap());
+        let build = || {
+            let mut builder =
+                rover_sim::RoverBuilder::new(rover_dynamics::RigidBody::new(MASS, [0.0140, 0.0252, 0.0334]).unwrap())
+                    .damping(rover_dynamics::Damping::air_drag(1.29, 0.89, 0.0316).unwrap())
+                    .friction(slip_friction(&layout()));
+            for geometry in layout() {
+                builder = builder.wheel(geometry, motor());
+            }
+            builder.build().unwrap()
+        };
+        let mut sim = simulation(build(), stiff());
+        run_for(&mut sim, &[6.0, 6.0, 4.0, 4.0], 1.0);
+        let state = sim.state().to_vec();
+        let rover = sim.rover_mut();
+        let mut dx = vec![0.0; state.len()];
+        rover.rhs(0.0, &state, &mut dx).unwrap();
+        let before = rover.evaluations();
+        // Beyond the supply limit on one wheel: the saturated voltage must be used.
+        let voltages = [2.0, -3.0, 30.0, 5.5];
+        rover.set_voltages(&voltages).unwrap();
+        rover.rhs(0.0, &state, &mut dx).unwrap();
+        let contact = rover.contact(0.0, &state).unwrap().clone();
+        let expected_evaluations = before + u64::from(inductance == 0.0);
+        assert_eq!(rover.evaluations(), expected_evaluations, "inductance {inductance}");
+        let mut fresh = build();
+        fresh.set_voltages(&voltages).unwrap();
+        let mut reference = vec![0.0; state.len()];
+        fresh.rhs(0.0, &state, &mut reference).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&dx), bits(&reference), "inductance {inductance}");
+        assert_eq!(&contact, fresh.contact(0.0, &state).unwrap(), "inductance {inductance}");
+    }
+}
+
+#[test]
 fn states_declared_inert_move_no_derivative() {
     // The stiff integrator skips the Jacobian columns of inert states, assuming they are
     // exactly zero. On flat ground and on a plane that must hold for the position and the
