@@ -121,18 +121,18 @@ impl SmallFactors {
     /// Takes the factors from [`factor`] (`n <= SMALL`).
     pub(crate) fn set(&mut self, a: &[f64], n: usize, pivots: &[usize]) {
         debug_assert!(n <= SMALL);
-        *self = Self { n, ..Self::default() };
+        // The padding beyond `n` is the identity; it is written only when `n` changes,
+        // and every entry inside is overwritten below.
+        if n != self.n {
+            *self = Self { n, ..Self::default() };
+        }
         self.pivots[..n].copy_from_slice(&pivots[..n]);
         for (i, row) in a[..n * n].chunks_exact(n).enumerate() {
             for (j, &v) in row.iter().enumerate() {
-                if j < i {
-                    self.lower[j][i] = v;
-                } else if j > i {
-                    self.upper[j][i] = v;
-                } else {
-                    self.diagonal[i] = v;
-                }
+                self.lower[j][i] = if j < i { v } else { 0.0 };
+                self.upper[j][i] = if j > i { v } else { 0.0 };
             }
+            self.diagonal[i] = row[i];
         }
     }
 
@@ -261,6 +261,33 @@ mod tests {
         solve(&factors, n, &pivots, &mut x_dense);
         for ((s, d), t) in x_small.iter().zip(&x_dense).zip(&x_true) {
             assert!((s - t).abs() < 1e-10 && (s - d).abs() <= 1e-14 * (1.0 + d.abs()), "{s} {d} {t}");
+        }
+    }
+
+    #[test]
+    fn reused_small_factors_keep_nothing_of_the_last_matrix() {
+        // `set` overwrites in place: a second matrix of the same size, or of another size,
+        // must solve exactly as with fresh factors.
+        let matrix = |n: usize, seed: usize| -> (Vec<f64>, Vec<usize>) {
+            let mut a: Vec<f64> = (0..n * n)
+                .map(|k| if k % (n + 1) == 0 { 0.25 } else { ((k * seed % 23) as f64 - 11.0) / 5.0 })
+                .collect();
+            let mut pivots = vec![0; n];
+            assert!(factor(&mut a, n, &mut pivots));
+            (a, pivots)
+        };
+        let mut reused = SmallFactors::default();
+        for (n, seed) in [(15, 31), (15, 7), (6, 13), (15, 31), (16, 3)] {
+            let (a, pivots) = matrix(n, seed);
+            reused.set(&a, n, &pivots);
+            let mut fresh = SmallFactors::default();
+            fresh.set(&a, n, &pivots);
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
+            let (mut x_reused, mut x_fresh) = (b.clone(), b);
+            reused.solve(&mut x_reused);
+            fresh.solve(&mut x_fresh);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&x_reused), bits(&x_fresh), "n {n}, seed {seed}");
         }
     }
 

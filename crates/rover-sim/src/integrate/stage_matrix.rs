@@ -153,8 +153,11 @@ impl StageMatrix {
         }
         let n = self.pivots.len();
         let scale = step * self.gamma;
-        for (k, (w, &j)) in self.w.iter_mut().zip(&self.jacobian).enumerate() {
-            *w = f64::from(u8::from(k % (n + 1) == 0)) - scale * j;
+        for (i, (w_row, j_row)) in self.w.chunks_exact_mut(n).zip(self.jacobian.chunks_exact(n)).enumerate() {
+            for (w, &j) in w_row.iter_mut().zip(j_row) {
+                *w = 0.0 - scale * j;
+            }
+            w_row[i] = 1.0 - scale * j_row[i];
         }
         if !lu::factor(&mut self.w, n, &mut self.pivots) {
             return Err(SimError::SingularMatrix { time, integrator });
