@@ -56,6 +56,7 @@ impl Damping {
 
     /// The damping force vector `D(nu)` (it opposes motion and enters equation (1) with a minus sign).
     #[must_use]
+    #[inline]
     pub fn force(&self, nu: &Vector6<f64>) -> Vector6<f64> {
         let mut d = Vector6::from_fn(|i, _| self.linear[i] * nu[i]);
         d[0] += self.surge_drag * nu[0] * nu[0].abs();

@@ -72,6 +72,7 @@ impl EulerTrig {
 
     /// `J1 = R(phi, theta, psi)`, as [`rotation_body_to_earth`].
     #[must_use]
+    #[inline]
     pub fn rotation_body_to_earth(&self) -> Matrix3<f64> {
         let Self { sin_phi: sphi, cos_phi: cphi, sin_theta: sth, cos_theta: cth, sin_psi: spsi, cos_psi: cpsi } = *self;
         Matrix3::new(

@@ -27,6 +27,7 @@ pub fn gravity_restoring(mass: f64, gravity: f64, phi: f64, theta: f64) -> Vecto
 
 /// [`gravity_restoring`] from the sines and cosines already computed for `J(eta)`.
 #[must_use]
+#[inline]
 pub fn gravity_restoring_trig(mass: f64, gravity: f64, trig: &EulerTrig) -> Vector6<f64> {
     let weight = mass * gravity;
     let EulerTrig { sin_phi: sphi, cos_phi: cphi, sin_theta: sth, cos_theta: cth, .. } = *trig;

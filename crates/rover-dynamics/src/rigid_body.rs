@@ -78,6 +78,7 @@ impl RigidBody {
     /// `C(nu) nu` without forming the matrix: `(-(m nu1) x nu2, -(m nu1) x nu1 - (I nu2) x nu2)`,
     /// where the middle cross product vanishes. Equal to `coriolis_matrix(nu) * nu`.
     #[must_use]
+    #[inline]
     pub fn coriolis_force(&self, nu: &Vector6<f64>) -> Vector6<f64> {
         let linear = Vector3::new(nu[0], nu[1], nu[2]);
         let angular = Vector3::new(nu[3], nu[4], nu[5]);

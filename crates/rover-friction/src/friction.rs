@@ -117,4 +117,21 @@ pub trait Friction: Send + Sync + Debug {
         state_derivative: &mut [f64],
         out: &mut FrictionOutput,
     );
+
+    /// [`Friction::evaluate`] restricted to what feeds back into the motion: the totals
+    /// `force_x`, `force_y` and `moment_z`, every wheel's `load_torque` and the state
+    /// derivatives, which must be exactly those of `evaluate`. A model may leave the other
+    /// fields of `out` as they were, and then returns false; the simulator calls this in
+    /// its right-hand side and `evaluate` only for output. The default calls `evaluate`
+    /// and returns true (`out` complete).
+    fn evaluate_forces(
+        &self,
+        input: &FrictionInput<'_>,
+        state: &[f64],
+        state_derivative: &mut [f64],
+        out: &mut FrictionOutput,
+    ) -> bool {
+        self.evaluate(input, state, state_derivative, out);
+        true
+    }
 }

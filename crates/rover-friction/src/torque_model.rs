@@ -120,24 +120,18 @@ impl Friction for TorqueFriction {
     fn evaluate(
         &self,
         input: &FrictionInput<'_>,
-        _state: &[f64],
-        _state_derivative: &mut [f64],
+        state: &[f64],
+        state_derivative: &mut [f64],
         out: &mut FrictionOutput,
     ) {
-        // beta = asin(v / V) (facts.md section 3) lies in [-pi/2, pi/2], so
-        // sin(beta) = v / V and cos(beta) = |u| / V, without the trigonometry.
-        let speed = crate::slip::magnitude(input.u, input.v);
-        let sin_beta = if speed > 0.0 { (input.v / speed).clamp(-1.0, 1.0) } else { 0.0 };
-        let cos_beta = if speed > 0.0 { (input.u.abs() / speed).min(1.0) } else { 1.0 };
+        self.evaluate_forces(input, state, state_derivative, out);
+        // The per-wheel detail, for comparison with the slip model; none of it feeds back.
+        let (sin_beta, cos_beta) = sideslip(input.u, input.v);
         let share = input.supported_weight / self.wheels.len() as f64;
-        let (mut total, mut moment) = (0.0, 0.0);
         for (((wheel, contact), &omega), &current) in
             self.wheels.iter().zip(out.wheels.iter_mut()).zip(input.wheel_speed).zip(input.motor_current)
         {
-            let push = wheel.torque_constant * current * self.params.efficiency(current) / wheel.geometry.radius;
-            total += push;
-            moment += -wheel.geometry.y * push;
-            // Kinematic quantities are reported for comparison; they do not feed back.
+            let push = self.push(wheel, current);
             let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, &wheel.geometry);
             let u_tan = wheel.geometry.radius * omega;
             let slip = Slip::compute(u_wc, v_wc, u_tan, &LowSpeed::default());
@@ -156,11 +150,47 @@ impl Friction for TorqueFriction {
                 mu_y: if share > 0.0 { -push * sin_beta / share } else { 0.0 },
             };
         }
-        out.force_x = total * cos_beta - self.params.damping_u * input.u;
-        out.force_y = total * sin_beta - self.params.damping_v * input.v;
-        out.moment_z = moment - self.params.damping_r * input.r;
         out.lift_off = false;
         out.load_iterations = 0;
         out.load_converged = true;
     }
+
+    /// The body wrench alone; the wheels turn freely (no load torque).
+    fn evaluate_forces(
+        &self,
+        input: &FrictionInput<'_>,
+        _state: &[f64],
+        _state_derivative: &mut [f64],
+        out: &mut FrictionOutput,
+    ) -> bool {
+        let (sin_beta, cos_beta) = sideslip(input.u, input.v);
+        let (mut total, mut moment) = (0.0, 0.0);
+        for ((wheel, contact), &current) in self.wheels.iter().zip(out.wheels.iter_mut()).zip(input.motor_current) {
+            let push = self.push(wheel, current);
+            total += push;
+            moment += -wheel.geometry.y * push;
+            contact.load_torque = 0.0;
+        }
+        out.force_x = total * cos_beta - self.params.damping_u * input.u;
+        out.force_y = total * sin_beta - self.params.damping_v * input.v;
+        out.moment_z = moment - self.params.damping_r * input.r;
+        false
+    }
+}
+
+impl TorqueFriction {
+    /// `F_n = Kt i_n eta(i_n) / r_W`.
+    fn push(&self, wheel: &TorqueWheel, current: f64) -> f64 {
+        wheel.torque_constant * current * self.params.efficiency(current) / wheel.geometry.radius
+    }
+}
+
+/// `(sin(beta), cos(beta))` of the sideslip `beta = asin(v / V)`, `(0, 1)` at rest. `beta`
+/// lies in [-pi/2, pi/2] (facts.md section 3), so `sin(beta) = v / V` and
+/// `cos(beta) = |u| / V`, without the trigonometry.
+fn sideslip(u: f64, v: f64) -> (f64, f64) {
+    let speed = crate::slip::magnitude(u, v);
+    let sin_beta = if speed > 0.0 { (v / speed).clamp(-1.0, 1.0) } else { 0.0 };
+    let cos_beta = if speed > 0.0 { (u.abs() / speed).min(1.0) } else { 1.0 };
+    (sin_beta, cos_beta)
 }

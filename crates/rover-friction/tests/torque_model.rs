@@ -46,6 +46,30 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
+    fn forces_alone_are_those_of_the_full_evaluation(
+        u in -1.5..1.5f64,
+        v in -0.5..0.5f64,
+        r in -3.0..3.0f64,
+        currents in proptest::array::uniform4(-3.0..3.0f64),
+        omega in proptest::array::uniform4(-30.0..30.0f64),
+    ) {
+        // The simulator's right-hand side asks for the forces alone; they must be the full
+        // evaluation's to the bit, with the load torques, and the model must say that the
+        // rest of the output was left out.
+        let full = evaluate(u, v, r, currents, omega);
+        let mut forces = FrictionOutput::with_wheels(4);
+        forces.wheels.iter_mut().for_each(|w| w.load_torque = f64::NAN);
+        let input = FrictionInput { u, v, r, supported_weight: W, wheel_speed: &omega, motor_current: &currents };
+        prop_assert!(!model().evaluate_forces(&input, &[], &mut [], &mut forces));
+        let bits = |o: &FrictionOutput| {
+            let mut b = vec![o.force_x.to_bits(), o.force_y.to_bits(), o.moment_z.to_bits()];
+            b.extend(o.wheels.iter().map(|w| w.load_torque.to_bits()));
+            b
+        };
+        prop_assert_eq!(bits(&forces), bits(&full));
+    }
+
+    #[test]
     fn torque_model_is_the_reference_equations(
         u in -1.5..1.5f64,
         v in -0.5..0.5f64,

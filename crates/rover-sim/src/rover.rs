@@ -158,6 +158,7 @@ impl RoverBuilder {
             wheel_speed: vec![0.0; n],
             motor_current: vec![0.0; n],
             contact: FrictionOutput::with_wheels(n),
+            contact_complete: false,
             scratch: vec![0.0; dim],
             last: LastEvaluation { valid: false, state: vec![0.0; dim], derivative: vec![0.0; dim] },
             evaluations: 0,
@@ -189,6 +190,8 @@ pub struct Rover {
     wheel_speed: Vec<f64>,
     motor_current: Vec<f64>,
     contact: FrictionOutput,
+    /// False when `contact` holds only what feeds back ([`Friction::evaluate_forces`]).
+    contact_complete: bool,
     scratch: Vec<f64>,
     last: LastEvaluation,
     evaluations: u64,
@@ -383,6 +386,21 @@ impl Rover {
     pub fn contact(&mut self, t: f64, state: &[f64]) -> Result<&FrictionOutput, SimError> {
         let mut scratch = std::mem::take(&mut self.scratch);
         let result = self.rhs(t, state, &mut scratch);
+        if result.is_ok() && !self.contact_complete {
+            // The right-hand side asked for the forces alone; the output needs the rest.
+            let trig = self.terrain.euler_trig(state[index::X], state[index::Y], state[index::PSI]);
+            let input = FrictionInput {
+                u: state[index::U],
+                v: state[index::V],
+                r: state[index::R],
+                supported_weight: self.body.mass() * self.gravity * trig.cos_theta * trig.cos_phi,
+                wheel_speed: &self.wheel_speed,
+                motor_current: &self.motor_current,
+            };
+            let friction_state = &state[self.friction_offset..];
+            self.friction.evaluate(&input, friction_state, &mut scratch[self.friction_offset..], &mut self.contact);
+            self.contact_complete = true;
+        }
         self.scratch = scratch;
         result.map(|()| &self.contact)
     }
@@ -470,7 +488,8 @@ impl OdeSystem for Rover {
             motor_current: &self.motor_current,
         };
         let (friction_state, friction_derivative) = (&x[self.friction_offset..], &mut dx[self.friction_offset..]);
-        self.friction.evaluate(&input, friction_state, friction_derivative, &mut self.contact);
+        self.contact_complete =
+            self.friction.evaluate_forces(&input, friction_state, friction_derivative, &mut self.contact);
 
         // Equation (1) on the free rows: M nu_dot = tau - C(nu) nu - D(nu) - g(eta).
         let nu = Vector6::new(u, v, 0.0, 0.0, 0.0, r);

@@ -195,6 +195,37 @@ fn a_reused_evaluation_is_the_fresh_one() {
 }
 
 #[test]
+fn the_contact_is_complete_when_the_right_hand_side_skipped_the_detail() {
+    // The torque model's right-hand side computes the forces alone; the contact the rover
+    // reports at that state must still hold every wheel's detail (slips, loads), equal to
+    // a fresh rover's full evaluation.
+    use rover_sim::OdeSystem;
+    let mut sim = simulation(rover(torque_friction(&layout()), None), IntegratorConfig::REFERENCE_RK4);
+    run_for(&mut sim, &[6.0, 6.0, 3.0, 3.0], 1.0);
+    let state = sim.state().to_vec();
+    let rover = sim.rover_mut();
+    let mut dx = vec![0.0; state.len()];
+    rover.rhs(0.0, &state, &mut dx).unwrap();
+    let reused = rover.contact(0.0, &state).unwrap().clone();
+    // The friction model's own full evaluation at that state (motor states: omega, current).
+    let ranges: Vec<_> = (0..4).map(|k| rover.actuator_state_range(k)).collect();
+    let omega: Vec<f64> = ranges.iter().map(|r| state[r.start]).collect();
+    let current: Vec<f64> = ranges.iter().map(|r| state[r.start + 1]).collect();
+    let input = rover_friction::FrictionInput {
+        u: state[index::U],
+        v: state[index::V],
+        r: state[index::R],
+        supported_weight: MASS * 9.81,
+        wheel_speed: &omega,
+        motor_current: &current,
+    };
+    let mut expected = rover_friction::FrictionOutput::with_wheels(4);
+    torque_friction(&layout()).evaluate(&input, &[], &mut [], &mut expected);
+    assert_eq!(reused, expected);
+    assert!(expected.wheels.iter().all(|w| w.u_wc > 0.1 && w.load > 0.0 && w.slip_x != 0.0));
+}
+
+#[test]
 fn a_voltage_change_updates_the_motors_alone_and_exactly() {
     // A new voltage at the last evaluated state is answered by recomputing the motors'
     // rows, without evaluating the friction model again, when the motors' currents are
