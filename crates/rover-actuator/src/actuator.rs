@@ -45,6 +45,15 @@ pub trait Actuator: Send + Sync + Debug {
         false
     }
 
+    /// Which outputs state `s` of this actuator enters: a state that enters neither the
+    /// speed nor (for a friction model that reads currents) the current affects only the
+    /// actuator's own derivatives and its supply power, so the rover differences its
+    /// Jacobian column on the actuator alone. The default, both, is always correct;
+    /// `false` must be exact.
+    fn state_enters(&self, _s: usize) -> StateOutputs {
+        StateOutputs { speed: true, current: true }
+    }
+
     /// [`Actuator::omega`], [`Actuator::current`] and [`Actuator::supply_power`] at once:
     /// the rover needs all three from every actuator at every evaluation, and one call
     /// lets an implementation share the work (the saturated voltage, the current).
@@ -66,4 +75,13 @@ pub struct ActuatorOutputs {
     pub current: f64,
     /// Electrical power drawn from the supply (W).
     pub supply_power: f64,
+}
+
+/// The outputs an actuator state enters ([`Actuator::state_enters`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateOutputs {
+    /// The state enters [`Actuator::omega`].
+    pub speed: bool,
+    /// The state enters [`Actuator::current`].
+    pub current: bool,
 }

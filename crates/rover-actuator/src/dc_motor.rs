@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Actuator, ActuatorError, ActuatorOutputs};
+use crate::{Actuator, ActuatorError, ActuatorOutputs, StateOutputs};
 
 /// Parameters of a DC motor, referred to the wheel shaft.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -161,6 +161,12 @@ impl Actuator for DcMotor {
 
     fn supply_power(&self, state: &[f64], voltage: f64) -> f64 {
         self.applied_voltage(voltage) * self.current(state, voltage)
+    }
+
+    /// `omega` is the speed; with inductance the current is the second state, without
+    /// it follows from the speed, `(V - Ke omega) / R`.
+    fn state_enters(&self, s: usize) -> StateOutputs {
+        StateOutputs { speed: s == 0, current: s == 1 || !self.has_inductance() }
     }
 
     /// With inductance the current is a state; without, it is `(V - Ke omega) / R`.

@@ -248,6 +248,42 @@ proptest! {
     }
 
     #[test]
+    fn declared_independence_holds(
+        omega in -40.0..40.0f64,
+        current in -5.0..5.0f64,
+        change in -3.0..3.0f64,
+        voltage in -30.0..30.0f64,
+        inductive: bool,
+    ) {
+        // What the motor declares about its states (which outputs each enters) and about
+        // the voltage (whether the speed and current ignore it) must hold exactly: the
+        // rover skips work on the strength of it.
+        let params = if inductive { LYNX } else { DcMotorParams { inductance: 0.0, ..LYNX } };
+        let motor = DcMotor::new(params).unwrap();
+        let state = [omega, current];
+        let state = &state[..motor.state_len()];
+        let at = |s: &[f64], v: f64| (motor.omega(s).to_bits(), motor.current(s, v).to_bits());
+        for s in 0..motor.state_len() {
+            let mut moved = state.to_vec();
+            moved[s] += change;
+            let enters = motor.state_enters(s);
+            if !enters.speed {
+                prop_assert_eq!(at(&moved, voltage).0, at(state, voltage).0, "state {} speed", s);
+            }
+            if !enters.current {
+                prop_assert_eq!(at(&moved, voltage).1, at(state, voltage).1, "state {} current", s);
+            }
+        }
+        prop_assert_eq!(motor.state_enters(0).speed, true);
+        if motor.outputs_ignore_voltage() {
+            prop_assert_eq!(at(state, voltage), at(state, voltage + change));
+        } else {
+            // Within the supply limit the quasi-static current follows the voltage.
+            prop_assert_ne!(at(state, 1.0).1, at(state, 2.0).1);
+        }
+    }
+
+    #[test]
     fn invalid_parameters_are_named(field in 0usize..8, bad in invalid_value(), negative in -1e6..-1e-12f64) {
         // A motor with no resistance, no inertia or negative friction has no
         // physical meaning (infinite current, infinite acceleration, energy

@@ -108,6 +108,14 @@ pub trait Friction: Send + Sync + Debug {
     /// Writes the initial values of the model's states.
     fn initial_state(&self, _state: &mut [f64]) {}
 
+    /// False when the model never reads [`FrictionInput::motor_current`] (its forces come
+    /// from slip, not from the motors' currents). The default, true, is always correct;
+    /// `false` must be exact: the simulator then takes the Jacobian columns of states
+    /// that enter only the currents from the actuators alone.
+    fn reads_motor_current(&self) -> bool {
+        true
+    }
+
     /// Evaluates the ground forces into `out` (sized by [`FrictionOutput::with_wheels`])
     /// and the derivatives of the model's states into `state_derivative`. Must not allocate.
     fn evaluate(

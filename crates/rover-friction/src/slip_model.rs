@@ -414,6 +414,11 @@ impl Friction for SlipFriction {
         self.state_offsets.last().copied().unwrap_or(0)
     }
 
+    /// Forces come from slip and load; the currents are the motors' business.
+    fn reads_motor_current(&self) -> bool {
+        false
+    }
+
     fn initial_state(&self, state: &mut [f64]) {
         for (k, wheel) in self.wheels.iter().enumerate() {
             if let Some(dynamic) = wheel.tyre.as_dynamic() {

@@ -165,6 +165,29 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
+    fn the_currents_are_never_read(s in state(), currents in proptest::array::uniform4(-5.0..5.0f64)) {
+        // The model declares that it never reads the motor currents, so that the simulator
+        // takes the currents' Jacobian columns from the motors alone: any currents must
+        // give the same output, bit for bit.
+        let model = model();
+        prop_assert!(!model.reads_motor_current());
+        let with_currents = {
+            let mut out = FrictionOutput::with_wheels(4);
+            let input = FrictionInput {
+                u: s.u, v: s.v, r: s.r, supported_weight: s.weight, wheel_speed: &s.omega, motor_current: &currents,
+            };
+            model.evaluate(&input, &[], &mut [], &mut out);
+            out
+        };
+        let bits = |o: &FrictionOutput| {
+            let mut b = vec![o.force_x.to_bits(), o.force_y.to_bits(), o.moment_z.to_bits()];
+            b.extend(o.wheels.iter().flat_map(|w| [w.load_torque.to_bits(), w.load.to_bits(), w.slip_x.to_bits()]));
+            b
+        };
+        prop_assert_eq!(bits(&with_currents), bits(&evaluate(&model, &s)));
+    }
+
+    #[test]
     fn mirror_symmetry(s in state()) {
         // The rover and the ground are symmetric about the x-z plane: mirroring
         // the motion (v -> -v, r -> -r, left and right wheel speeds swapped) must

@@ -134,6 +134,7 @@ impl RoverBuilder {
             actuator_ranges.push((offset, offset + wheel.motor.state_len()));
             offset += wheel.motor.state_len();
         }
+        let largest_actuator = actuator_ranges.iter().map(|(start, end)| end - start).max().unwrap_or(0);
         let friction_offset = offset;
         let dim = offset + friction.state_len();
         let n = self.wheels.len();
@@ -160,6 +161,7 @@ impl RoverBuilder {
             contact: FrictionOutput::with_wheels(n),
             contact_complete: false,
             scratch: vec![0.0; dim],
+            actuator_probe: vec![0.0; 2 * largest_actuator],
             last: LastEvaluation { valid: false, state: vec![0.0; dim], derivative: vec![0.0; dim] },
             evaluations: 0,
         })
@@ -193,6 +195,8 @@ pub struct Rover {
     /// False when `contact` holds only what feeds back ([`Friction::evaluate_forces`]).
     contact_complete: bool,
     scratch: Vec<f64>,
+    /// A probe state and its derivative for one actuator ([`OdeSystem::jacobian_column`]).
+    actuator_probe: Vec<f64>,
     last: LastEvaluation,
     evaluations: u64,
 }
@@ -454,6 +458,43 @@ impl OdeSystem for Rover {
     /// position: the attitude, hence everything, depends only on the heading.
     fn is_inert(&self, i: usize) -> bool {
         i == index::ENERGY || (self.terrain.is_uniform() && (i == index::X || i == index::Y))
+    }
+
+    /// A state of wheel `k`'s actuator that enters neither its speed nor, when the friction
+    /// model reads currents, its current moves only that actuator's derivatives and the
+    /// supplied power: its column is differenced on the actuator alone, with the load
+    /// torque of the evaluation at `x`, the step of the integrators' own differences.
+    fn jacobian_column(&mut self, t: f64, x: &[f64], j: usize, column: &mut [f64]) -> Result<bool, SimError> {
+        let Some(k) = self.actuator_ranges.iter().position(|&(start, end)| (start..end).contains(&j)) else {
+            return Ok(false);
+        };
+        let (start, end) = self.actuator_ranges[k];
+        let enters = self.wheels[k].motor.state_enters(j - start);
+        if enters.speed || (enters.current && self.friction.reads_motor_current()) {
+            return Ok(false);
+        }
+        if !self.last.matches(x) {
+            let mut scratch = std::mem::take(&mut self.scratch);
+            let result = self.rhs(t, x, &mut scratch);
+            self.scratch = scratch;
+            result?;
+        }
+        let (motor, voltage, load) = (&self.wheels[k].motor, self.voltages[k], self.contact.wheels[k].load_torque);
+        let len = end - start;
+        let (probe, probe_derivative) = self.actuator_probe.split_at_mut(len);
+        probe.copy_from_slice(&x[start..end]);
+        let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
+        probe[j - start] = x[j] + delta;
+        motor.derivatives(probe, voltage, load, &mut probe_derivative[..len]);
+        column.fill(0.0);
+        for (c, (&moved, &at_x)) in
+            column[start..end].iter_mut().zip(probe_derivative.iter().zip(&self.last.derivative[start..end]))
+        {
+            *c = (moved - at_x) / delta;
+        }
+        let power = |state: &[f64]| motor.outputs(state, voltage).supply_power;
+        column[index::ENERGY] = (power(probe) - power(&x[start..end])) / delta;
+        Ok(true)
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {

@@ -226,6 +226,52 @@ fn the_contact_is_complete_when_the_right_hand_side_skipped_the_detail() {
 }
 
 #[test]
+fn a_current_column_from_the_motor_alone_is_the_full_difference() {
+    // The slip model never reads the currents, so a current's Jacobian column comes from
+    // its motor alone. It must be the forward difference of the whole right-hand side:
+    // the same motor rows to the bit, zero wherever the whole rover is unchanged, and
+    // the supplied power's slope. Speeds, and any state under the torque model (which
+    // reads the currents), are left to the integrator.
+    use rover_sim::OdeSystem;
+    let mut sim = simulation(rover(slip_friction(&layout()), None), stiff());
+    run_for(&mut sim, &[6.0, 5.0, 2.0, 3.0], 1.0);
+    let state = sim.state().to_vec();
+    let n = state.len();
+    let slip_rover = sim.rover_mut();
+    let mut f0 = vec![0.0; n];
+    slip_rover.rhs(0.0, &state, &mut f0).unwrap();
+    for k in 0..4 {
+        let range = slip_rover.actuator_state_range(k);
+        let (speed, current) = (range.start, range.start + 1);
+        let mut column = vec![f64::NAN; n];
+        assert!(!slip_rover.jacobian_column(0.0, &state, speed, &mut column).unwrap());
+        assert!(slip_rover.jacobian_column(0.0, &state, current, &mut column).unwrap());
+        let delta = f64::EPSILON.sqrt() * state[current].abs().max(1e-2);
+        let mut moved = state.clone();
+        moved[current] = state[current] + delta;
+        let mut f1 = vec![0.0; n];
+        slip_rover.rhs(0.0, &moved, &mut f1).unwrap();
+        for i in 0..n {
+            let full = (f1[i] - f0[i]) / delta;
+            if i == index::ENERGY {
+                assert_relative_eq!(column[i], full, max_relative = 1e-6);
+                assert!(column[i].abs() > 1.0, "the power depends on the current");
+            } else {
+                assert_eq!(column[i].to_bits(), full.to_bits(), "wheel {k}, row {i}");
+            }
+        }
+        assert!(column[current] < 0.0 && column[speed] > 0.0, "-R/L and Kt/J");
+    }
+    let mut torque = simulation(rover(torque_friction(&layout()), None), IntegratorConfig::REFERENCE_RK4);
+    run_for(&mut torque, &[6.0; 4], 0.5);
+    let state = torque.state().to_vec();
+    let mut column = vec![0.0; n];
+    for j in 0..n {
+        assert!(!torque.rover_mut().jacobian_column(0.0, &state, j, &mut column).unwrap(), "state {j}");
+    }
+}
+
+#[test]
 fn a_voltage_change_updates_the_motors_alone_and_exactly() {
     // A new voltage at the last evaluated state is answered by recomputing the motors'
     // rows, without evaluating the friction model again, when the motors' currents are

@@ -40,6 +40,18 @@ pub trait OdeSystem {
     fn is_inert(&self, _i: usize) -> bool {
         false
     }
+
+    /// Writes column `j` of the Jacobian `df/dx` at `(t, x)` into `column` when the system
+    /// can give it more cheaply than a full evaluation of `f` (a state that only a small
+    /// part of `f` reads), and returns true; the default returns false and the integrator
+    /// differences `f` itself. Called before the integrator's own differences move the
+    /// system away from `x`.
+    ///
+    /// # Errors
+    /// As [`OdeSystem::rhs`].
+    fn jacobian_column(&mut self, _t: f64, _x: &[f64], _j: usize, _column: &mut [f64]) -> Result<bool, SimError> {
+        Ok(false)
+    }
 }
 
 /// Work done by one call of [`Integrator::advance`].

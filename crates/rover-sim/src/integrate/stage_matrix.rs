@@ -34,6 +34,8 @@ pub(crate) struct StageMatrix {
     pivots: Vec<usize>,
     probe: Vec<f64>,
     probe_derivative: Vec<f64>,
+    /// Columns of the refresh under way that are already known.
+    column_done: Vec<bool>,
 }
 
 impl StageMatrix {
@@ -54,6 +56,7 @@ impl StageMatrix {
             pivots: Vec::new(),
             probe: Vec::new(),
             probe_derivative: Vec::new(),
+            column_done: Vec::new(),
         }
     }
 
@@ -64,6 +67,7 @@ impl StageMatrix {
         ensure_len(&mut self.w_columns, n * n);
         if self.pivots.len() != n {
             self.pivots = vec![0; n];
+            self.column_done = vec![false; n];
         }
         for v in [&mut self.time_derivative, &mut self.probe, &mut self.probe_derivative] {
             ensure_len(v, n);
@@ -104,7 +108,9 @@ impl StageMatrix {
 
     /// Forward-difference Jacobian and `df/dt` at `(t, x)`, with `f0 = f(t, x)`, column by
     /// column; the columns of inert states ([`OdeSystem::is_inert`]) are zero without
-    /// evaluation. Returns the evaluations made.
+    /// evaluation, and those the system gives itself ([`OdeSystem::jacobian_column`])
+    /// are taken first, while its last evaluation is still at `x`. Returns the
+    /// evaluations made.
     pub(crate) fn refresh(
         &mut self,
         system: &mut dyn OdeSystem,
@@ -113,13 +119,24 @@ impl StageMatrix {
         f0: &[f64],
     ) -> Result<u64, SimError> {
         let n = x.len();
+        for j in 0..n {
+            let known = if system.is_inert(j) {
+                self.probe_derivative.fill(0.0);
+                true
+            } else {
+                system.jacobian_column(t, x, j, &mut self.probe_derivative)?
+            };
+            if known {
+                for (i, &d) in self.probe_derivative.iter().enumerate() {
+                    self.jacobian[i * n + j] = d;
+                }
+            }
+            self.column_done[j] = known;
+        }
         self.probe.copy_from_slice(x);
         let mut evaluations = 1;
         for j in 0..n {
-            if system.is_inert(j) {
-                for i in 0..n {
-                    self.jacobian[i * n + j] = 0.0;
-                }
+            if self.column_done[j] {
                 continue;
             }
             evaluations += 1;
