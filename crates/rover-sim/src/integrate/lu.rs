@@ -97,7 +97,9 @@ pub(crate) const SMALL: usize = 16;
 #[derive(Debug, Clone)]
 pub(crate) struct SmallFactors {
     n: usize,
-    pivots: [usize; SMALL],
+    /// Row `i` of the permuted right-hand side is row `order[i]` of the given one: the
+    /// pivots' swaps, applied in order, as one gather.
+    order: [usize; SMALL],
     /// `lower[j][i]` is `L(i, j)` below the diagonal, else 0.
     lower: [[f64; SMALL]; SMALL],
     /// `upper[j][i]` is `U(i, j)` above the diagonal, else 0.
@@ -109,7 +111,7 @@ impl Default for SmallFactors {
     fn default() -> Self {
         Self {
             n: 0,
-            pivots: std::array::from_fn(|i| i),
+            order: std::array::from_fn(|i| i),
             lower: [[0.0; SMALL]; SMALL],
             upper: [[0.0; SMALL]; SMALL],
             diagonal: [1.0; SMALL],
@@ -126,7 +128,10 @@ impl SmallFactors {
         if n != self.n {
             *self = Self { n, ..Self::default() };
         }
-        self.pivots[..n].copy_from_slice(&pivots[..n]);
+        self.order = std::array::from_fn(|i| i);
+        for (i, &p) in pivots[..n].iter().enumerate() {
+            self.order.swap(i, p);
+        }
         for (i, row) in a[..n * n].chunks_exact(n).enumerate() {
             for (j, &v) in row.iter().enumerate() {
                 self.lower[j][i] = if j < i { v } else { 0.0 };
@@ -182,26 +187,27 @@ impl SmallFactors {
     /// so every vector width gives the same bits.
     #[inline(always)]
     fn solve_portable(&self, b: &mut [f64]) {
+        // Columns from `n` on are the padding: their unknowns stay 0 and subtract nothing.
         let n = self.n;
+        let b = &mut b[..n];
         let mut x = [0.0; SMALL];
-        x[..n].copy_from_slice(&b[..n]);
-        for (i, &p) in self.pivots.iter().enumerate() {
-            x.swap(i, p);
+        for (xi, &row) in x.iter_mut().zip(&self.order[..n]) {
+            *xi = b[row];
         }
-        for (j, column) in self.lower.iter().enumerate() {
+        for (j, column) in self.lower[..n].iter().enumerate() {
             let xj = x[j];
             for (xi, &l) in x.iter_mut().zip(column) {
                 *xi -= l * xj;
             }
         }
-        for j in (0..SMALL).rev() {
+        for j in (0..n).rev() {
             let xj = x[j] / self.diagonal[j];
             x[j] = xj;
             for (xi, &u) in x.iter_mut().zip(&self.upper[j]) {
                 *xi -= u * xj;
             }
         }
-        b[..n].copy_from_slice(&x[..n]);
+        b.copy_from_slice(&x[..n]);
     }
 }
 
