@@ -220,8 +220,11 @@ proptest! {
         prop_assume!(!matches!(spec, TyreSpec::Lugre(_)));
         let tyre = build(&spec);
         let slope = tyre.slope_at_zero(&c);
-        let s = if own_scale && slope > 0.0 { unit * tyre.peak(&c) / slope } else { unit };
-        let h = 1e-6 * s.abs().max(1e-3);
+        let scale = if slope > 0.0 { tyre.peak(&c) / slope } else { 1.0 };
+        let s = if own_scale { unit * scale } else { unit };
+        // The step follows the curve's own scale too: a lightly loaded Dugoff tyre bends
+        // within a slip of 1e-7, finer than a step of 1e-9.
+        let h = 1e-6 * s.abs().max(scale.min(1e-3));
         prop_assume!(joins(&spec, &c).iter().all(|k| (s.abs() - k).abs() > 10.0 * h));
         // Five-point stencil, truncation O(h^4): a lightly loaded Dugoff or brush tyre bends
         // within a slip of 1e-8, where a central difference at this step is too coarse, while
@@ -229,7 +232,9 @@ proptest! {
         let f = |x: f64| tyre.mu(x, &c);
         let numeric = (f(s - 2.0 * h) - 8.0 * f(s - h) + 8.0 * f(s + h) - f(s + 2.0 * h)) / (12.0 * h);
         let analytic = tyre.derivative(s, &c);
-        let tolerance = 1e-5 * analytic.abs().max(numeric.abs()) + 1e-6;
+        // Plus the stencil's rounding, about eps |mu| / h, which a fine step amplifies.
+        let rounding = 10.0 * f64::EPSILON * f(s).abs().max(1.0) / h;
+        let tolerance = 1e-5 * analytic.abs().max(numeric.abs()) + 1e-6 + rounding;
         prop_assert!((analytic - numeric).abs() <= tolerance, "{spec:?} at {s}: analytic {analytic}, numeric {numeric}");
         // The slope at zero is the derivative at zero (except where shifts move the origin).
         if !matches!(spec, TyreSpec::MagicFormula(_)) {
