@@ -20,7 +20,8 @@ fn scenarios(c: &mut Criterion) {
 }
 
 /// The integration alone, as issue 6's first target defines it: the open-loop straight line
-/// stepped period by period with its voltages, built outside the timing, no snapshots.
+/// stepped period by period with its voltages (held until the next change, as the runner
+/// tells the integrator), built outside the timing, no snapshots.
 fn integration(c: &mut Criterion) {
     let mut group = c.benchmark_group("integration");
     group.sample_size(20);
@@ -34,6 +35,11 @@ fn integration(c: &mut Criterion) {
                     let mut voltages = vec![0.0; sim.rover().wheel_count()];
                     for _ in 0..steps {
                         schedule.voltages_at(sim.time(), &mut voltages);
+                        // As the runner does: the voltages hold until the schedule's next change.
+                        let period = sim.control_period();
+                        sim.hold_inputs_until(
+                            schedule.next_change_instant(sim.time(), period).min(steps as f64 * period),
+                        );
                         sim.set_voltages(&voltages).unwrap();
                         sim.step().unwrap();
                     }

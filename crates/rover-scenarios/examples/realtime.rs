@@ -27,6 +27,9 @@ fn integration_only(scenario: &Scenario, kind: FrictionKind) -> Result<Option<f6
     let started = Instant::now();
     for _ in 0..steps {
         schedule.voltages_at(sim.time(), &mut voltages);
+        // As the runner does: the voltages hold until the schedule's next change.
+        let period = sim.control_period();
+        sim.hold_inputs_until(schedule.next_change_instant(sim.time(), period).min(steps as f64 * period));
         sim.set_voltages(&voltages)?;
         sim.step()?;
     }

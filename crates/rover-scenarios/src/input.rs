@@ -44,6 +44,30 @@ impl VoltageSchedule {
         self.segments.iter().find(|s| t < s.until).map_or(0.0, |s| s.voltage)
     }
 
+    /// The first control instant `k * period` after `t` at which [`VoltageSchedule::voltage_at`]
+    /// differs from its value at `t` (infinity if it never does): until then the inputs
+    /// hold, and an integrator may step across the instants between.
+    #[must_use]
+    pub fn next_change_instant(&self, t: f64, period: f64) -> f64 {
+        let now = self.voltage_at(t);
+        let Some(first) = self.segments.iter().position(|s| t + 1e-9 < s.until) else { return f64::INFINITY };
+        let change = self.segments[first..].iter().enumerate().find_map(|(j, segment)| {
+            let after = self.segments.get(first + j + 1).map_or(0.0, |s| s.voltage);
+            (after.to_bits() != now.to_bits()).then_some(segment.until)
+        });
+        let Some(change) = change else { return f64::INFINITY };
+        // The first instant that `voltage_at` places in the new segment, computed as the
+        // simulation computes its instants (`k * period`), so that steps land on it.
+        let mut k = ((change - 1e-9) / period).ceil().max(0.0);
+        while k * period + 1e-9 < change {
+            k += 1.0;
+        }
+        while k >= 1.0 && (k - 1.0) * period + 1e-9 >= change {
+            k -= 1.0;
+        }
+        k * period
+    }
+
     /// Writes the voltage of every motor at time `t` into `out`.
     pub fn voltages_at(&self, t: f64, out: &mut [f64]) {
         out.iter_mut().take(self.wheels).for_each(|v| *v = self.voltage_at(t));

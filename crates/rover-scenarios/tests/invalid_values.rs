@@ -337,7 +337,7 @@ fn ranges_that_depend_on_another_key_name_the_key_and_its_value() {
     for (name, edits, expect) in [
         (
             "straight-line",
-            &[("max_step = 0.01", "max_step = 0.000000000001")][..],
+            &[("max_step = 0.1", "max_step = 0.000000000001")][..],
             "simulation.slip_integrator.max_step:",
         ),
         ("straight-line", &[("duration = 40.0", "duration = 40.015")], "duration: must be a whole number"),

@@ -164,6 +164,7 @@ impl RoverBuilder {
             actuator_probe: vec![0.0; 2 * largest_actuator],
             last: LastEvaluation { valid: false, state: vec![0.0; dim], derivative: vec![0.0; dim] },
             evaluations: 0,
+            input_generation: 0,
         })
     }
 }
@@ -199,6 +200,8 @@ pub struct Rover {
     actuator_probe: Vec<f64>,
     last: LastEvaluation,
     evaluations: u64,
+    /// Counts the voltage changes ([`OdeSystem::input_generation`]).
+    input_generation: u64,
 }
 
 /// The last successful right-hand-side evaluation, reused when the same state comes again
@@ -284,6 +287,7 @@ impl Rover {
         }
         let changed = self.voltages.iter().zip(voltages).any(|(a, b)| a.to_bits() != b.to_bits());
         self.voltages.copy_from_slice(voltages);
+        self.input_generation += u64::from(changed);
         if changed && self.last.valid {
             // The friction model sees speeds and currents, not voltages: when no actuator
             // output depends on the voltage, only the actuators' rows of the last
@@ -456,6 +460,11 @@ impl OdeSystem for Rover {
 
     /// The supplied energy never feeds back, and on uniform terrain neither does the
     /// position: the attitude, hence everything, depends only on the heading.
+    /// Changes with every change of a commanded voltage, the rover's only input.
+    fn input_generation(&self) -> Option<u64> {
+        Some(self.input_generation)
+    }
+
     fn is_inert(&self, i: usize) -> bool {
         i == index::ENERGY || (self.terrain.is_uniform() && (i == index::X || i == index::Y))
     }

@@ -51,6 +51,8 @@ pub struct Simulation {
     time: f64,
     control_period: f64,
     steps_taken: u64,
+    /// Until when the caller expects the voltages to hold ([`Simulation::hold_inputs_until`]).
+    hold_until: f64,
     stats: AdvanceStats,
     snapshot: Snapshot,
 }
@@ -71,6 +73,7 @@ impl Simulation {
             time: 0.0,
             control_period,
             steps_taken: 0,
+            hold_until: 0.0,
             stats: AdvanceStats::default(),
             snapshot: Snapshot { wheels, ..Snapshot::default() },
         })
@@ -109,6 +112,15 @@ impl Simulation {
         self.rover.set_voltages(voltages)
     }
 
+    /// Tells the integrator that the voltages are expected to stay as they are until time
+    /// `t` (for example the next change of an open-loop schedule): an integrator with a
+    /// continuous extension then steps across control instants and interpolates the
+    /// states at them ([`crate::Integrator::advance_within`]). Only a hint: a voltage set
+    /// differently before `t` still takes effect at once, from the interpolated state.
+    pub fn hold_inputs_until(&mut self, t: f64) {
+        self.hold_until = t;
+    }
+
     /// Advances one control period.
     ///
     /// # Errors
@@ -116,7 +128,9 @@ impl Simulation {
     pub fn step(&mut self) -> Result<(), SimError> {
         // Time from the step count, so that long runs do not accumulate rounding.
         let t1 = (self.steps_taken + 1) as f64 * self.control_period;
-        let stats = self.integrator.advance(&mut self.rover, self.time, t1 - self.time, &mut self.state)?;
+        let horizon = self.hold_until.max(t1);
+        let stats =
+            self.integrator.advance_within(&mut self.rover, self.time, t1 - self.time, horizon, &mut self.state)?;
         self.stats += stats;
         self.steps_taken += 1;
         self.time = t1;

@@ -136,3 +136,92 @@ fn bad_settings_are_rejected_with_the_field_name() {
     let bad = IntegratorConfig::Rk4 { substeps: 0 };
     assert!(bad.build().unwrap_err().to_string().starts_with("substeps:"));
 }
+
+/// `x'' = -x + u` with a held input `u`: from rest, `x = u (1 - cos t)`, `v = u sin t`.
+struct Driven {
+    input: f64,
+    generation: u64,
+}
+
+impl Driven {
+    fn set_input(&mut self, input: f64) {
+        self.input = input;
+        self.generation += 1;
+    }
+}
+
+impl OdeSystem for Driven {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
+        dx[0] = x[1];
+        dx[1] = -x[0] + self.input;
+        Ok(())
+    }
+    fn input_generation(&self) -> Option<u64> {
+        Some(self.generation)
+    }
+}
+
+/// The exact state at `t` from `(x0, v0)` at `t0` under input `u`.
+fn driven_exact(u: f64, t0: f64, x0: [f64; 2], t: f64) -> [f64; 2] {
+    let (s, c) = (t - t0).sin_cos();
+    [u + (x0[0] - u) * c + x0[1] * s, -(x0[0] - u) * s + x0[1] * c]
+}
+
+#[test]
+fn steps_across_control_instants_keep_the_accuracy_and_save_steps() {
+    // Under a held input the integrator may step on to the horizon and interpolate the
+    // samples: far fewer steps, and every sample as accurate as the tolerance asks
+    // (the error falls with it), not only the steps' ends.
+    let (steps_each, error_each) = driven_run(1e-5, false, false);
+    let (steps_held, error_held) = driven_run(1e-5, true, false);
+    let (_, error_tight) = driven_run(1e-7, true, false);
+    assert!(steps_held * 4 < steps_each, "steps with and without the horizon: {steps_held}, {steps_each}");
+    assert!(error_each < 1e-4 && error_held < 1e-3, "{error_held:e} vs {error_each:e}");
+    assert!(error_tight < error_held / 20.0, "{error_tight:e} vs {error_held:e}");
+}
+
+#[test]
+fn a_changed_input_or_state_takes_effect_whatever_the_horizon() {
+    // The horizon is a promise the caller may break: a new input at t = 2 (though the
+    // horizon said 5) must act from then on, from the interpolated state; so must a state
+    // replaced at t = 3.
+    let (_, error_each) = driven_run(1e-5, false, true);
+    let (_, error_held) = driven_run(1e-5, true, true);
+    let (_, error_tight) = driven_run(1e-7, true, true);
+    assert!(error_each < 1e-4 && error_held < 1e-3, "{error_held:e} vs {error_each:e}");
+    assert!(error_tight < error_held / 20.0, "{error_tight:e} vs {error_held:e}");
+}
+
+/// 500 periods of 0.01 s of [`Driven`] at relative tolerance `rtol`, each call ending a
+/// step or (`held`) with the horizon at 5 s; with `changes`, a new input at t = 2 and a
+/// new state at t = 3. Returns the accepted steps and the worst sampled error against
+/// the exact solution.
+fn driven_run(rtol: f64, held: bool, changes: bool) -> (u64, f64) {
+    let period = 0.01;
+    let mut system = Driven { input: 1.0, generation: 0 };
+    let tolerances = Tolerances { rtol, atol: rtol * 1e-3, min_step: 1e-12, max_step: 0.5 };
+    let mut integrator = IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 5)).build().unwrap();
+    let mut x = [0.0, 0.0];
+    let (mut origin, mut start, mut input) = (0.0, [0.0, 0.0], 1.0);
+    let (mut steps, mut worst) = (0, 0.0_f64);
+    for k in 0..500 {
+        let t = k as f64 * period;
+        if changes && k == 200 {
+            system.set_input(-2.0);
+            (origin, start, input) = (t, x, -2.0);
+        }
+        if changes && k == 300 {
+            x = [0.5, -0.25];
+            (origin, start) = (t, x);
+        }
+        let end = (k + 1) as f64 * period;
+        let horizon = if held { 5.0 } else { end };
+        steps += integrator.advance_within(&mut system, t, end - t, horizon, &mut x).unwrap().steps;
+        let exact = driven_exact(input, origin, start, end);
+        worst = worst.max((x[0] - exact[0]).abs()).max((x[1] - exact[1]).abs());
+    }
+    (steps, worst)
+}

@@ -58,6 +58,7 @@ fn stepping_and_observing_allocate_nothing() {
         IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 1)),
         IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(tolerances, 20)),
         IntegratorConfig::Ros2(RosenbrockSettings::new(tolerances, 20)),
+        IntegratorConfig::Rosenbrock23(RosenbrockSettings::new(Tolerances { max_step: 0.5, ..tolerances }, 20)),
     ];
     for integrator in integrators {
         for slip in [true, false] {
@@ -70,6 +71,8 @@ fn stepping_and_observing_allocate_nothing() {
             for k in 0..300 {
                 let v = if k < 150 { [8.0, 8.0, 4.0, 4.0] } else { [-3.0; 4] };
                 sim.set_voltages(&v).unwrap();
+                // Open loop: steps may run on to the next change, samples interpolated.
+                sim.hold_inputs_until(if k < 150 { 1.5 } else { 3.0 });
                 sim.step().unwrap();
                 let snapshot = sim.snapshot().unwrap();
                 assert!(snapshot.t > 0.0);

@@ -52,6 +52,14 @@ pub trait OdeSystem {
     fn jacobian_column(&mut self, _t: f64, _x: &[f64], _j: usize, _column: &mut [f64]) -> Result<bool, SimError> {
         Ok(false)
     }
+
+    /// A number that changes whenever the system's inputs change (for the rover: the
+    /// motor voltages), or `None` when the system cannot tell. Under unchanged inputs
+    /// an integrator may answer a call from a step it took beyond the previous call's
+    /// end ([`Integrator::advance_within`]); the default, `None`, never allows that.
+    fn input_generation(&self) -> Option<u64> {
+        None
+    }
 }
 
 /// Work done by one call of [`Integrator::advance`].
@@ -86,6 +94,26 @@ pub trait Integrator: Send + Debug {
     /// Errors of the system, or of the integrator when it cannot meet its tolerance.
     fn advance(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64, x: &mut [f64])
     -> Result<AdvanceStats, SimError>;
+
+    /// [`Integrator::advance`] when the inputs are expected to hold until `horizon`
+    /// (`>= t + dt`): an integrator with a continuous extension may take its steps on to
+    /// `horizon`, give `x(t + dt)` by interpolation, and answer the next calls from the
+    /// same steps. Correct whatever the expectation: a change of inputs
+    /// ([`OdeSystem::input_generation`]) or of `x` starts afresh from the `x` given. The
+    /// default ignores `horizon`.
+    ///
+    /// # Errors
+    /// As [`Integrator::advance`].
+    fn advance_within(
+        &mut self,
+        system: &mut dyn OdeSystem,
+        t: f64,
+        dt: f64,
+        _horizon: f64,
+        x: &mut [f64],
+    ) -> Result<AdvanceStats, SimError> {
+        self.advance(system, t, dt, x)
+    }
 }
 
 /// Error tolerances of the adaptive integrators: a component's error is scaled by
@@ -144,6 +172,13 @@ impl Tolerances {
 pub const STIFF_RTOL: f64 = 1e-4;
 /// Absolute tolerance of the default stiff integrator (state units).
 pub const STIFF_ATOL: f64 = 1e-6;
+
+/// Largest step of the default stiff integrator (s). Closed loop every control instant
+/// ends a step anyway; open loop, under voltages held for many periods, steps may span
+/// control instants ([`Integrator::advance_within`]) and this caps them at ten periods
+/// of the reference (15 cm of travel at 1.5 m/s), short enough for the error control to
+/// see a terrain feature of that size.
+pub const STIFF_MAX_STEP: f64 = 0.1;
 
 /// Jacobian reuse of the default stiff integrator (accepted steps per refresh).
 pub const STIFF_JACOBIAN_AGE: u32 = 20;
@@ -215,7 +250,7 @@ impl IntegratorConfig {
     #[must_use]
     pub fn stiff_default() -> Self {
         Self::Rosenbrock23(RosenbrockSettings::new(
-            Tolerances { rtol: STIFF_RTOL, atol: STIFF_ATOL, ..Tolerances::default() },
+            Tolerances { rtol: STIFF_RTOL, atol: STIFF_ATOL, max_step: STIFF_MAX_STEP, ..Tolerances::default() },
             STIFF_JACOBIAN_AGE,
         ))
     }

@@ -32,6 +32,24 @@ pub struct Rosenbrock23 {
     k3: Vec<f64>,
     stage: Vec<f64>,
     next: Vec<f64>,
+    /// The end of the last accepted step and `f` there (`f0`), kept between calls.
+    state: Vec<f64>,
+    /// What the last call returned, and under which inputs: a call that continues it
+    /// resumes from the steps already taken.
+    returned: Returned,
+}
+
+/// The last accepted step, `[t0, t1]` of length `h` from `next` (its start, after the
+/// swap) with stages `k1`, `k2`, and the call that last returned from it.
+#[derive(Debug, Clone, Default)]
+struct Returned {
+    valid: bool,
+    generation: u64,
+    t0: f64,
+    t1: f64,
+    h: f64,
+    t: f64,
+    x: Vec<f64>,
 }
 
 const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
@@ -58,6 +76,8 @@ impl Rosenbrock23 {
             k3: Vec::new(),
             stage: Vec::new(),
             next: Vec::new(),
+            state: Vec::new(),
+            returned: Returned::default(),
         }
     }
 
@@ -72,8 +92,38 @@ impl Rosenbrock23 {
             &mut self.k3,
             &mut self.stage,
             &mut self.next,
+            &mut self.state,
+            &mut self.returned.x,
         ] {
             ensure_len(v, n);
+        }
+    }
+}
+
+impl Rosenbrock23 {
+    /// Whether a call from `(t, x)` continues the last one under the same inputs.
+    fn resumes(&self, generation: Option<u64>, t: f64, x: &[f64]) -> bool {
+        let r = &self.returned;
+        r.valid
+            && generation == Some(r.generation)
+            && t.to_bits() == r.t.to_bits()
+            && r.x.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
+    /// The cubic Hermite interpolant of the last accepted step, at `t` in `[t0, t1]`: from
+    /// its ends `x0`, `x1` and their derivatives `f0`, `f1` (all at hand: `f1` is the next
+    /// step's first stage). Third order, so that a sample inside a long step is as
+    /// accurate as the step's end; `x1` at `s = 1`.
+    fn interpolate(&self, t: f64, out: &mut [f64]) {
+        let r = &self.returned;
+        let s = (t - r.t0) / r.h;
+        let (s2, s3) = (s * s, s * s * s);
+        let (a0, a1) = (2.0 * s3 - 3.0 * s2 + 1.0, -2.0 * s3 + 3.0 * s2);
+        let (b0, b1) = (r.h * (s3 - 2.0 * s2 + s), r.h * (s3 - s2));
+        // After the step: `next` holds x0, `state` x1, `f2` f(x0) and `f0` f(x1).
+        let starts = self.next.iter().zip(&self.f2);
+        for (o, ((&x0, &f0), (&x1, &f1))) in out.iter_mut().zip(starts.zip(self.state.iter().zip(&self.f0))) {
+            *o = a0 * x0 + b0 * f0 + a1 * x1 + b1 * f1;
         }
     }
 }
@@ -90,22 +140,52 @@ impl Integrator for Rosenbrock23 {
         dt: f64,
         x: &mut [f64],
     ) -> Result<AdvanceStats, SimError> {
+        self.advance_within(system, t, dt, t + dt, x)
+    }
+
+    /// Steps on to `horizon` under unchanged inputs and answers `x(t + dt)` from the
+    /// continuous extension when a step passes `t + dt`; with `horizon = t + dt` the steps
+    /// land on `t + dt`, as [`Integrator::advance`] does.
+    fn advance_within(
+        &mut self,
+        system: &mut dyn OdeSystem,
+        t: f64,
+        dt: f64,
+        horizon: f64,
+        x: &mut [f64],
+    ) -> Result<AdvanceStats, SimError> {
         let n = system.dim();
         self.allocate(n);
         let tol = self.tolerances;
         let end = t + dt;
+        let horizon = horizon.max(end);
+        let generation = system.input_generation();
         let mut stats = AdvanceStats::default();
-        let mut time = t;
-        system.rhs(time, x, &mut self.f0)?;
-        stats.rhs_evals += 1;
+        let mut time;
+        if self.resumes(generation, t, x) {
+            time = self.returned.t1;
+            if end <= time {
+                self.interpolate(end, x);
+                self.returned.t = end;
+                self.returned.x.copy_from_slice(x);
+                return Ok(stats);
+            }
+        } else {
+            time = t;
+            self.state.copy_from_slice(x);
+            system.rhs(time, x, &mut self.f0)?;
+            stats.rhs_evals += 1;
+        }
+        self.returned.valid = false;
         let mut h = self.step.min(tol.max_step);
         self.matrix.begin_interval();
         while time < end {
             if self.matrix.is_stale() {
-                stats.rhs_evals += self.matrix.refresh(system, time, x, &self.f0)?;
+                stats.rhs_evals += self.matrix.refresh(system, time, &self.state, &self.f0)?;
                 stats.jacobians += 1;
             }
-            let (step, last) = plan_step(time, h, end, tol.max_step, self.matrix.may_stretch());
+            let x = &self.state;
+            let (step, last) = plan_step(time, h, horizon, tol.max_step, self.matrix.may_stretch());
             self.matrix.prepare(step, time, "rosenbrock23")?;
             combine(&mut self.k1, &self.f0, step * D, self.matrix.time_derivative());
             self.matrix.solve(&mut self.k1);
@@ -132,9 +212,13 @@ impl Integrator for Rosenbrock23 {
             let err = tol.error_norm(&self.k3, x, &self.next);
             let factor = if err > 0.0 { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
             if err <= 1.0 && err.is_finite() {
-                x.copy_from_slice(&self.next);
+                // `next` keeps the step's start, for the continuous extension.
+                std::mem::swap(&mut self.state, &mut self.next);
                 std::mem::swap(&mut self.f0, &mut self.f2);
-                time = if last { end } else { time + step };
+                self.returned.t0 = time;
+                self.returned.h = step;
+                time = if last { horizon } else { time + step };
+                self.returned.t1 = time;
                 stats.steps += 1;
                 self.matrix.accepted();
                 h = next_step(step, factor, last, h, tol.max_step);
@@ -146,7 +230,18 @@ impl Integrator for Rosenbrock23 {
                 }
             }
         }
+        if time.to_bits() == end.to_bits() {
+            x.copy_from_slice(&self.state);
+        } else {
+            self.interpolate(end, x);
+        }
         self.step = h;
+        if let Some(generation) = generation {
+            self.returned.valid = true;
+            self.returned.generation = generation;
+            self.returned.t = end;
+            self.returned.x.copy_from_slice(x);
+        }
         Ok(stats)
     }
 }
