@@ -54,17 +54,39 @@ pub enum LoadModel {
 pub struct WeightDistribution {
     model: LoadModel,
     cog_height: f64,
-    /// Product form: for each wheel, index of its axle and whether it is on the left.
-    axle_of_wheel: Vec<usize>,
+    /// Product form: for each wheel, whether it is on the left.
     left_of_wheel: Vec<bool>,
-    axle_x: Vec<f64>,
     side_y: [f64; 2],
+    /// Product form, fixed by the layout: the axles' mean x and the sum of their squared
+    /// deviations from it, and each wheel's axle offset from that mean.
+    axle_mean: AxleMean,
+    axle_offset_of_wheel: Vec<f64>,
     /// Compliant form: the inverse of the wheels' position-moment matrix.
     moments_inverse: [[f64; 3]; 3],
     xs: Vec<f64>,
     ys: Vec<f64>,
     /// Each wheel's share while nothing clamps, `a + b t_x + c t_y + d t_x t_y`.
     shares: Vec<[f64; 4]>,
+}
+
+/// The axle statistics of the product form: constants of the layout, computed once.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct AxleMean {
+    /// `1 / n_axles`.
+    inverse_count: f64,
+    /// Mean axle x (m).
+    mean_x: f64,
+    /// `sum (x_axle - mean_x)^2` (m^2).
+    spread_x: f64,
+}
+
+impl AxleMean {
+    fn of(axle_x: &[f64]) -> Self {
+        let n_axles = axle_x.len() as f64;
+        let mean_x = axle_x.iter().sum::<f64>() / n_axles;
+        let spread_x = axle_x.iter().map(|x| (x - mean_x).powi(2)).sum::<f64>();
+        Self { inverse_count: 1.0 / n_axles, mean_x, spread_x }
+    }
 }
 
 /// Result of a load distribution.
@@ -94,10 +116,10 @@ impl WeightDistribution {
         let mut out = Self {
             model,
             cog_height,
-            axle_of_wheel: Vec::new(),
             left_of_wheel: Vec::new(),
-            axle_x: Vec::new(),
             side_y: [0.0; 2],
+            axle_mean: AxleMean::default(),
+            axle_offset_of_wheel: Vec::new(),
             moments_inverse: [[0.0; 3]; 3],
             xs,
             ys,
@@ -158,10 +180,10 @@ impl WeightDistribution {
                 }
             }
         }
-        self.axle_of_wheel =
-            wheels.iter().map(|w| axle_x.iter().position(|&x| (x - w.x).abs() < TOL).unwrap_or(0)).collect();
+        let axle_of_wheel = wheels.iter().map(|w| axle_x.iter().position(|&x| (x - w.x).abs() < TOL).unwrap_or(0));
         self.left_of_wheel = wheels.iter().map(WheelGeometry::is_left).collect();
-        self.axle_x = axle_x;
+        self.axle_mean = AxleMean::of(&axle_x);
+        self.axle_offset_of_wheel = axle_of_wheel.map(|a| axle_x[a] - self.axle_mean.mean_x).collect();
         Ok(())
     }
 
@@ -192,18 +214,16 @@ impl WeightDistribution {
     fn share_polynomials(&self) -> Vec<[f64; 4]> {
         match self.model {
             LoadModel::Product => {
-                let n_axles = self.axle_x.len() as f64;
-                let mean_x = self.axle_x.iter().sum::<f64>() / n_axles;
-                let spread_x = self.axle_x.iter().map(|x| (x - mean_x).powi(2)).sum::<f64>();
+                let AxleMean { inverse_count, mean_x, spread_x } = self.axle_mean;
                 let [y_left, y_right] = self.side_y;
                 // k_right = r0 + r1 t_y; k_axle = p + q t_x.
                 let (r0, r1) = (-y_left / (y_right - y_left), 1.0 / (y_right - y_left));
-                self.axle_of_wheel
+                self.axle_offset_of_wheel
                     .iter()
                     .zip(&self.left_of_wheel)
-                    .map(|(&axle, &left)| {
-                        let q = (self.axle_x[axle] - mean_x) / spread_x;
-                        let p = 1.0 / n_axles - q * mean_x;
+                    .map(|(&offset, &left)| {
+                        let q = offset / spread_x;
+                        let p = inverse_count - q * mean_x;
                         let (s, u) = if left { (1.0 - r0, -r1) } else { (r0, r1) };
                         [p * s, q * s, p * u, q * u]
                     })
@@ -250,15 +270,15 @@ impl WeightDistribution {
 
     /// Shares of the product form, equations (4) and (5); true if a factor had to be clamped.
     fn product(&self, target_x: f64, target_y: f64, shares: &mut [f64]) -> bool {
-        let n_axles = self.axle_x.len() as f64;
-        let mean_x = self.axle_x.iter().sum::<f64>() / n_axles;
-        let spread_x = self.axle_x.iter().map(|x| (x - mean_x).powi(2)).sum::<f64>();
+        // The layout's constants are precomputed (`AxleMean`, the wheels' axle offsets).
+        let AxleMean { inverse_count, mean_x, spread_x } = self.axle_mean;
         let [y_left, y_right] = self.side_y;
         let k_right = (target_y - y_left) / (y_right - y_left);
         let mut clamped = !(0.0..=1.0).contains(&k_right);
-        for ((share, &axle), &left) in shares.iter_mut().zip(&self.axle_of_wheel).zip(&self.left_of_wheel) {
+        let offset_x = target_x - mean_x;
+        for ((share, &offset), &left) in shares.iter_mut().zip(&self.axle_offset_of_wheel).zip(&self.left_of_wheel) {
             // Linear shares that sum to one and put the load-weighted mean at the target.
-            let k_axle = 1.0 / n_axles + (self.axle_x[axle] - mean_x) * (target_x - mean_x) / spread_x;
+            let k_axle = inverse_count + offset * offset_x / spread_x;
             clamped |= !(0.0..=1.0).contains(&k_axle);
             let k_side = if left { 1.0 - k_right } else { k_right };
             *share = k_axle.clamp(0.0, 1.0) * k_side.clamp(0.0, 1.0);
