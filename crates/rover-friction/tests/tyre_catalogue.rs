@@ -282,6 +282,31 @@ proptest! {
     }
 
     #[test]
+    fn a_model_declaring_constant_slope_and_peak_ignores_the_conditions(
+        spec in any_model(), c in conditions(), other in conditions(),
+    ) {
+        // The slip model asks such a tyre for its slope at zero and its peak once, when it
+        // is built, and uses them for the caster trail at every load and speed: that is
+        // exact only if neither reads the conditions.
+        let tyre = build(&spec);
+        prop_assume!(tyre.slope_and_peak_are_constant());
+        prop_assert!(tyre.slope_at_zero(&c).to_bits() == tyre.slope_at_zero(&other).to_bits(), "{spec:?}");
+        prop_assert!(tyre.peak(&c).to_bits() == tyre.peak(&other).to_bits(), "{spec:?}");
+        let reference = TyreConditions::REFERENCE;
+        prop_assert!(tyre.slope_at_zero(&c).to_bits() == tyre.slope_at_zero(&reference).to_bits(), "{spec:?}");
+        prop_assert!(tyre.peak(&c).to_bits() == tyre.peak(&reference).to_bits(), "{spec:?}");
+    }
+
+    #[test]
+    fn the_models_that_should_declare_constant_slope_and_peak_do(spec in any_model()) {
+        // The declaration is an optimisation: check that it is made where it holds, so
+        // that the slip model's default configuration gets it.
+        let tyre = build(&spec);
+        let expected = !matches!(spec, TyreSpec::Dugoff(_) | TyreSpec::Brush(_) | TyreSpec::Lugre(_));
+        prop_assert_eq!(tyre.slope_and_peak_are_constant(), expected, "{:?}", spec);
+    }
+
+    #[test]
     fn native_combined_forces_stay_in_the_friction_circle(
         spec in prop_oneof![dugoff().prop_map(TyreSpec::Dugoff), brush().prop_map(TyreSpec::Brush)],
         sx in slip(), sy in slip(), c in conditions(),

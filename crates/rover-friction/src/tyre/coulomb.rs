@@ -65,6 +65,11 @@ impl TyreModel for Coulomb {
         false
     }
 
+    /// Neither the slope at zero nor the peak reads the conditions.
+    fn slope_and_peak_are_constant(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
         self.params.mu * (slip / self.params.s_reg).tanh()

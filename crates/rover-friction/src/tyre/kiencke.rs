@@ -96,6 +96,11 @@ impl TyreModel for Kiencke {
         false
     }
 
+    /// Neither the slope at zero nor the peak reads the conditions.
+    fn slope_and_peak_are_constant(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
         odd(slip, |s| self.positive_branch(s))

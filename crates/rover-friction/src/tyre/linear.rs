@@ -62,6 +62,11 @@ impl TyreModel for LinearSaturated {
         false
     }
 
+    /// Neither the slope at zero nor the peak reads the conditions.
+    fn slope_and_peak_are_constant(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn mu(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
         (self.params.slope * slip).clamp(-self.params.mu_max, self.params.mu_max)

@@ -118,6 +118,16 @@ pub trait TyreModel: Send + Sync + Debug {
         true
     }
 
+    /// Whether [`TyreModel::slope_at_zero`] and [`TyreModel::peak`] return the same value,
+    /// bit for bit, under every [`TyreConditions`] (load and speed). The slip model then
+    /// asks for them once, when it is built, for the caster trail, instead of at every
+    /// evaluation. The default, `false`, is always correct; a model returns `true` only
+    /// when neither formula reads the conditions (a property test checks this for every
+    /// model here).
+    fn slope_and_peak_are_constant(&self) -> bool {
+        false
+    }
+
     /// The model's parameters as (name, value) pairs, for printing. Names are the
     /// keys of the scenario file; derived values end in ` (derived)`.
     fn parameters(&self) -> Vec<(&'static str, f64)>;

@@ -123,6 +123,11 @@ impl TyreModel for PaperPacejka {
         false
     }
 
+    /// Neither the slope at zero nor the peak reads the conditions.
+    fn slope_and_peak_are_constant(&self) -> bool {
+        true
+    }
+
     /// Equation (12), with the branch-free `atan` and `sin` of `fast_math.rs` (within 2
     /// and 4 ulps of libm), so that [`TyreModel::mu_batch`], which vectorises them,
     /// gives exactly the same values.
