@@ -50,6 +50,12 @@ impl CasterOffset {
         }
     }
 
+    /// Whether [`CasterOffset::trail`] reads the tyre's slope and peak (only the brush trail).
+    #[must_use]
+    pub fn uses_tyre_shape(&self) -> bool {
+        matches!(self, Self::Brush { .. })
+    }
+
     /// The offset `n_T` (m) for a wheel of `radius` under `load` (N), lateral slip `slip_y`,
     /// with the tyre's initial slope `slope` and peak `peak`.
     #[must_use]

@@ -127,9 +127,48 @@ pub struct SlipFriction {
     distribution: WeightDistribution,
     /// `state_offsets[k]..state_offsets[k + 1]` are wheel k's states.
     state_offsets: Vec<usize>,
-    /// Wheels whose coefficients must be evaluated again in every pass of the
-    /// weight-transfer loop: static tyres whose `mu` depends on the load.
-    load_dependent: Vec<bool>,
+    /// What each wheel's tyre declares, asked once here rather than at every evaluation.
+    facts: Vec<TyreFacts>,
+    /// Whether some wheel's coefficients must be evaluated in every pass of the
+    /// weight-transfer loop.
+    any_load_dependent: bool,
+}
+
+/// When the slip model evaluates a wheel's coefficients, fixed by its tyre.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Coefficients {
+    /// From the tyre's internal states ([`crate::tyre::DynamicTyre`]), once per evaluation.
+    Dynamic,
+    /// From the curve, once per evaluation: the load never enters it.
+    LoadFree,
+    /// From the curve, in every pass of the weight-transfer loop.
+    LoadDependent,
+}
+
+/// What the slip model needs to know of a wheel's tyre, asked once when it is built:
+/// the answers are fixed, and asking through `dyn TyreModel` at every evaluation costs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TyreFacts {
+    coefficients: Coefficients,
+    /// `[slope_at_zero, peak]` for the caster trail, when the tyre declares them the same
+    /// under every condition ([`TyreModel::slope_and_peak_are_constant`]).
+    constant_shape: Option<[f64; 2]>,
+}
+
+impl TyreFacts {
+    fn of(tyre: &dyn TyreModel) -> Self {
+        let coefficients = if tyre.as_dynamic().is_some() {
+            Coefficients::Dynamic
+        } else if tyre.depends_on_load() {
+            Coefficients::LoadDependent
+        } else {
+            Coefficients::LoadFree
+        };
+        let reference = TyreConditions::REFERENCE;
+        let constant_shape =
+            tyre.slope_and_peak_are_constant().then(|| [tyre.slope_at_zero(&reference), tyre.peak(&reference)]);
+        Self { coefficients, constant_shape }
+    }
 }
 
 impl SlipFriction {
@@ -150,8 +189,9 @@ impl SlipFriction {
             let len = wheel.tyre.as_dynamic().map_or(0, |d| d.state_len());
             state_offsets.push(state_offsets.last().copied().unwrap_or(0) + len);
         }
-        let load_dependent = wheels.iter().map(|w| w.tyre.as_dynamic().is_none() && w.tyre.depends_on_load()).collect();
-        Ok(Self { wheels, params, distribution, state_offsets, load_dependent })
+        let facts: Vec<TyreFacts> = wheels.iter().map(|w| TyreFacts::of(w.tyre.as_ref())).collect();
+        let any_load_dependent = facts.iter().any(|f| f.coefficients == Coefficients::LoadDependent);
+        Ok(Self { wheels, params, distribution, state_offsets, facts, any_load_dependent })
     }
 
     /// The entries of the model's state that belong to wheel `wheel` (empty for a tyre
@@ -178,11 +218,11 @@ impl SlipFriction {
 
     /// Tyre forces on every wheel for the loads already in `contacts`; returns their sums.
     /// Wheels whose coefficients do not depend on the load use those already in `contacts`
-    /// (from [`SlipFriction::load_free_coefficients`]); the others get theirs here.
+    /// (from [`SlipFriction::fixed_coefficients`]); the others get theirs here.
     fn tyre_forces(&self, contacts: &mut [WheelContact]) -> (f64, f64) {
         let (mut sum_x, mut sum_y) = (0.0, 0.0);
-        for ((wheel, contact), &again) in self.wheels.iter().zip(contacts.iter_mut()).zip(&self.load_dependent) {
-            if again {
+        for ((wheel, contact), facts) in self.wheels.iter().zip(contacts.iter_mut()).zip(&self.facts) {
+            if facts.coefficients == Coefficients::LoadDependent {
                 let conditions = TyreConditions { load: contact.load, speed: magnitude(contact.u_wc, contact.v_wc) };
                 [contact.mu_x, contact.mu_y] =
                     self.combine(wheel.tyre.as_ref(), contact.slip_x, contact.slip_y, &conditions);
@@ -196,33 +236,62 @@ impl SlipFriction {
         (sum_x, sum_y)
     }
 
-    /// Coefficients of the wheels with dynamic tyres, from their states, into `contacts`,
-    /// and the states' derivatives. They do not depend on the loads, so this runs once,
-    /// before the weight-transfer loop.
-    fn dynamic_tyres(&self, contacts: &mut [WheelContact], state: &[f64], derivative: &mut [f64]) {
-        for (k, (wheel, contact)) in self.wheels.iter().zip(contacts.iter_mut()).enumerate() {
-            if let Some(dynamic) = wheel.tyre.as_dynamic() {
-                let range = self.state_range(k);
-                let velocity =
-                    SlipVelocity { x: contact.u_tan - contact.u_wc, y: contact.v_wc, rolling: contact.u_tan.abs() };
-                [contact.mu_x, contact.mu_y] =
-                    dynamic.evaluate(&velocity, &state[range.clone()], &mut derivative[range]);
+    /// Wheel `k`'s kinematics and slips (equations 7 to 10) at wheel speed `omega`, with
+    /// nothing else set yet.
+    fn kinematics(&self, k: usize, input: &FrictionInput<'_>, omega: f64) -> WheelContact {
+        let geometry = &self.wheels[k].geometry;
+        let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, geometry);
+        let u_tan = geometry.radius * omega;
+        let slip = Slip::compute(u_wc, v_wc, u_tan, &self.params.low_speed);
+        WheelContact { u_wc, v_wc, u_tan, slip_x: slip.x, slip_y: slip.y, ..Default::default() }
+    }
+
+    /// Wheel `k`'s coefficients into `contact` where they do not depend on the loads, so
+    /// that they are fixed before the weight-transfer loop, whose passes then only rescale
+    /// them: a dynamic tyre's from its states (and the states' derivatives), a load-free
+    /// curve's at the static share `share` (the load is not read; the share keeps the
+    /// conditions physical). A load-dependent wheel gets its coefficients in every pass.
+    fn fixed_coefficients(
+        &self,
+        k: usize,
+        contact: &mut WheelContact,
+        share: f64,
+        state: &[f64],
+        derivative: &mut [f64],
+    ) {
+        let tyre = self.wheels[k].tyre.as_ref();
+        match self.facts[k].coefficients {
+            Coefficients::Dynamic => {
+                if let Some(dynamic) = tyre.as_dynamic() {
+                    let range = self.state_range(k);
+                    let velocity =
+                        SlipVelocity { x: contact.u_tan - contact.u_wc, y: contact.v_wc, rolling: contact.u_tan.abs() };
+                    [contact.mu_x, contact.mu_y] =
+                        dynamic.evaluate(&velocity, &state[range.clone()], &mut derivative[range]);
+                }
             }
+            Coefficients::LoadFree => {
+                let conditions = TyreConditions { load: share, speed: magnitude(contact.u_wc, contact.v_wc) };
+                [contact.mu_x, contact.mu_y] = self.combine(tyre, contact.slip_x, contact.slip_y, &conditions);
+            }
+            Coefficients::LoadDependent => {}
         }
     }
 
-    /// Coefficients of the static tyres that do not depend on the load, into `contacts`:
-    /// they are fixed before the weight-transfer loop, whose passes then only rescale them.
-    fn load_free_coefficients(&self, contacts: &mut [WheelContact], weight: f64) {
-        let share = weight / self.wheels.len().max(1) as f64;
-        for ((wheel, contact), &dependent) in self.wheels.iter().zip(contacts.iter_mut()).zip(&self.load_dependent) {
-            if !dependent && wheel.tyre.as_dynamic().is_none() {
-                // The load is not read; the static share keeps the conditions physical.
-                let conditions = TyreConditions { load: share, speed: magnitude(contact.u_wc, contact.v_wc) };
-                [contact.mu_x, contact.mu_y] =
-                    self.combine(wheel.tyre.as_ref(), contact.slip_x, contact.slip_y, &conditions);
+    /// The caster trail of wheel `k` (section III-E), with the tyre's slope at zero and
+    /// peak as fixed when the model was built where the tyre declares them constant.
+    fn trail(&self, k: usize, contact: &WheelContact) -> f64 {
+        let (wheel, caster) = (&self.wheels[k], &self.params.caster);
+        let [slope, peak] = match self.facts[k].constant_shape {
+            Some(shape) => shape,
+            // Only the brush trail reads them.
+            None if !caster.uses_tyre_shape() => [0.0; 2],
+            None => {
+                let conditions = TyreConditions { load: contact.load, speed: magnitude(contact.u_wc, contact.v_wc) };
+                [wheel.tyre.slope_at_zero(&conditions), wheel.tyre.peak(&conditions)]
             }
-        }
+        };
+        caster.trail(wheel.geometry.radius, contact.load, contact.slip_y, slope, peak)
     }
 
     /// `[mu_x, mu_y]` with the signs of the slips, by the configured [`CombinedSlip`] rule.
@@ -350,7 +419,7 @@ impl SlipFriction {
         loads: &mut [f64],
         tolerance: f64,
     ) -> Option<(LoadStatus, u32, bool)> {
-        if weight <= 0.0 || self.load_dependent.iter().any(|&d| d) {
+        if weight <= 0.0 || self.any_load_dependent {
             return None;
         }
         let h = self.distribution.cog_height();
@@ -436,39 +505,31 @@ impl Friction for SlipFriction {
             state.len(),
             state_derivative.len()
         );
-        let low_speed = &self.params.low_speed;
-        for ((wheel, contact), &omega) in self.wheels.iter().zip(out.wheels.iter_mut()).zip(input.wheel_speed) {
-            let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, &wheel.geometry);
-            let u_tan = wheel.geometry.radius * omega;
-            let slip = Slip::compute(u_wc, v_wc, u_tan, low_speed);
-            *contact = WheelContact { u_wc, v_wc, u_tan, slip_x: slip.x, slip_y: slip.y, ..Default::default() };
-        }
-
-        self.dynamic_tyres(&mut out.wheels, state, state_derivative);
         let weight = input.supported_weight;
-        self.load_free_coefficients(&mut out.wheels, weight);
+        let share = weight / self.wheels.len().max(1) as f64;
+        // One pass over the wheels for everything that does not depend on the loads.
+        let wheels = out.wheels.iter_mut().zip(input.wheel_speed).take(self.wheels.len());
+        for (k, (contact, &omega)) in wheels.enumerate() {
+            *contact = self.kinematics(k, input, omega);
+            self.fixed_coefficients(k, contact, share, state, state_derivative);
+        }
 
         let FrictionOutput { wheels: contacts, workspace: loads, .. } = out;
         let (status, iterations, converged) = self.solve_load_transfer(weight, contacts, loads);
-        let (force_x, force_y) = contacts.iter().fold((0.0, 0.0), |(x, y), c| (x + c.force_x, y + c.force_y));
 
-        let mut moment_z = 0.0;
-        for (wheel, contact) in self.wheels.iter().zip(contacts.iter_mut()) {
-            let conditions = TyreConditions { load: contact.load, speed: magnitude(contact.u_wc, contact.v_wc) };
-            let trail = self.params.caster.trail(
-                wheel.geometry.radius,
-                contact.load,
-                contact.slip_y,
-                wheel.tyre.slope_at_zero(&conditions),
-                wheel.tyre.peak(&conditions),
-            );
+        let floor = self.params.low_speed.velocity_floor;
+        let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
+        for (k, contact) in contacts.iter_mut().enumerate().take(self.wheels.len()) {
+            let geometry = &self.wheels[k].geometry;
+            force_x += contact.force_x;
+            force_y += contact.force_y;
+            let trail = self.trail(k, contact);
             // The trail lies behind the patch centre relative to the direction of travel.
-            let travel = contact.u_wc / contact.u_wc.abs().max(low_speed.velocity_floor);
+            let travel = contact.u_wc / contact.u_wc.abs().max(floor);
             contact.aligning_moment = -travel * trail * contact.force_y;
-            contact.load_torque = wheel.geometry.radius * contact.force_x;
+            contact.load_torque = geometry.radius * contact.force_x;
             // Equations (17), (18), (19).
-            moment_z +=
-                -contact.force_x * wheel.geometry.y + contact.force_y * wheel.geometry.x + contact.aligning_moment;
+            moment_z += -contact.force_x * geometry.y + contact.force_y * geometry.x + contact.aligning_moment;
         }
         out.force_x = force_x;
         out.force_y = force_y;
