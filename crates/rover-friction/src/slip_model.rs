@@ -295,6 +295,7 @@ impl SlipFriction {
     }
 
     /// `[mu_x, mu_y]` with the signs of the slips, by the configured [`CombinedSlip`] rule.
+    #[inline]
     fn combine(&self, tyre: &dyn TyreModel, slip_x: f64, slip_y: f64, conditions: &TyreConditions) -> [f64; 2] {
         let k_y = self.params.k_y;
         match self.params.combined {
