@@ -110,20 +110,18 @@ impl Rosenbrock23 {
             && r.x.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
     }
 
-    /// The cubic Hermite interpolant of the last accepted step, at `t` in `[t0, t1]`: from
-    /// its ends `x0`, `x1` and their derivatives `f0`, `f1` (all at hand: `f1` is the next
-    /// step's first stage). Third order, so that a sample inside a long step is as
-    /// accurate as the step's end; `x1` at `s = 1`.
+    /// The continuous extension of Shampine and Reichelt (MATLAB's `ntrp23s`) on the last
+    /// accepted step, at `t` in `[t0, t1]`: `x0 + h (p1 k1 + p2 k2)` with
+    /// `p1 = s (1 - s) / (1 - 2d)`, `p2 = s (s - 2d) / (1 - 2d)`, `s = (t - t0) / h`;
+    /// second order, `x1` at `s = 1`. Built from the stages, which the stage matrix has
+    /// damped, it follows the stiff transients better than a cubic Hermite interpolant of
+    /// the ends' derivatives (twice the worst sampled velocity error on the straight line).
     fn interpolate(&self, t: f64, out: &mut [f64]) {
         let r = &self.returned;
         let s = (t - r.t0) / r.h;
-        let (s2, s3) = (s * s, s * s * s);
-        let (a0, a1) = (2.0 * s3 - 3.0 * s2 + 1.0, -2.0 * s3 + 3.0 * s2);
-        let (b0, b1) = (r.h * (s3 - 2.0 * s2 + s), r.h * (s3 - s2));
-        // After the step: `next` holds x0, `state` x1, `f2` f(x0) and `f0` f(x1).
-        let starts = self.next.iter().zip(&self.f2);
-        for (o, ((&x0, &f0), (&x1, &f1))) in out.iter_mut().zip(starts.zip(self.state.iter().zip(&self.f0))) {
-            *o = a0 * x0 + b0 * f0 + a1 * x1 + b1 * f1;
+        let (p1, p2) = (s * (1.0 - s) / (1.0 - 2.0 * D), s * (s - 2.0 * D) / (1.0 - 2.0 * D));
+        for (o, (&x0, (&k1, &k2))) in out.iter_mut().zip(self.next.iter().zip(self.k1.iter().zip(&self.k2))) {
+            *o = x0 + r.h * (p1 * k1 + p2 * k2);
         }
     }
 }
