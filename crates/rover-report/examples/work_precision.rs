@@ -12,6 +12,7 @@ use std::time::Instant;
 
 use rover_plot::{Figure, Legend, Panel, Series};
 use rover_scenarios::{FrictionKind, RunObserver, Scenario, ScenarioError, builtin, run};
+use rover_sim::integrate::STIFF_MAX_STEP;
 use rover_sim::{IntegratorConfig, RosenbrockSettings, Snapshot, Tolerances};
 
 #[derive(Default)]
@@ -49,7 +50,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut reference = Trace::default();
     run(&with(&scenario, reference_config), FrictionKind::Slip, &mut reference)?;
 
-    let tol = |rtol: f64| Tolerances { rtol, atol: rtol * 1e-2, min_step: 1e-12, max_step: 0.01 };
+    // The stiff default's largest step for every adaptive method: closed loop each control
+    // instant ends a step anyway; open loop only Rosenbrock 2(3) steps across instants.
+    let tol = |rtol: f64| Tolerances { rtol, atol: rtol * 1e-2, min_step: 1e-12, max_step: STIFF_MAX_STEP };
     let mut methods: Vec<(String, Vec<IntegratorConfig>)> = vec![
         ("RK4, fixed step".into(), [1, 2, 4, 8, 16].map(|substeps| IntegratorConfig::Rk4 { substeps }).to_vec()),
         (
