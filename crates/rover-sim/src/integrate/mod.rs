@@ -166,9 +166,9 @@ impl Tolerances {
 
 /// Relative tolerance of the default stiff integrator: the loosest of the work-precision
 /// study (docs/performance.md) that keeps every benchmark scenario within issue 6's
-/// accuracy rule (1 mm, 1 mm/s) with a margin of at least 5, with the Jacobian reused
-/// for [`STIFF_JACOBIAN_AGE`] steps (reusing it for 50 saves 6 to 11 % of the
-/// evaluations but leaves the straight line a margin of only 1.7).
+/// accuracy rule (1 mm, 1 mm/s) with a margin of at least 4, with the Jacobian reused
+/// for [`STIFF_JACOBIAN_AGE`] steps (reusing it for 50 saves 1 to 3 % of the
+/// evaluations but leaves the straight line a margin of only 1.4).
 pub const STIFF_RTOL: f64 = 1e-4;
 /// Absolute tolerance of the default stiff integrator (state units).
 pub const STIFF_ATOL: f64 = 1e-6;
