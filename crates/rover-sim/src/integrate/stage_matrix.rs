@@ -109,8 +109,9 @@ impl StageMatrix {
     /// Forward-difference Jacobian and `df/dt` at `(t, x)`, with `f0 = f(t, x)`, column by
     /// column; the columns of inert states ([`OdeSystem::is_inert`]) are zero without
     /// evaluation, and those the system gives itself ([`OdeSystem::jacobian_column`])
-    /// are taken first, while its last evaluation is still at `x`. Returns the
-    /// evaluations made.
+    /// are taken before the differences move the system away from `x`; `df/dt` first of
+    /// all, at `x` itself, which a system that keeps its last evaluation answers at no
+    /// cost when it is autonomous. Returns the evaluations made.
     pub(crate) fn refresh(
         &mut self,
         system: &mut dyn OdeSystem,
@@ -119,6 +120,11 @@ impl StageMatrix {
         f0: &[f64],
     ) -> Result<u64, SimError> {
         let n = x.len();
+        let dt = f64::EPSILON.sqrt() * t.abs().max(1.0);
+        system.rhs(t + dt, x, &mut self.probe_derivative)?;
+        for ((d, &f1), &f0) in self.time_derivative.iter_mut().zip(&self.probe_derivative).zip(f0) {
+            *d = (f1 - f0) / dt;
+        }
         for j in 0..n {
             let known = if system.is_inert(j) {
                 self.probe_derivative.fill(0.0);
@@ -147,11 +153,6 @@ impl StageMatrix {
             for i in 0..n {
                 self.jacobian[i * n + j] = (self.probe_derivative[i] - f0[i]) / delta;
             }
-        }
-        let dt = f64::EPSILON.sqrt() * t.abs().max(1.0);
-        system.rhs(t + dt, x, &mut self.probe_derivative)?;
-        for ((d, &f1), &f0) in self.time_derivative.iter_mut().zip(&self.probe_derivative).zip(f0) {
-            *d = (f1 - f0) / dt;
         }
         self.age = 0;
         self.factored_step = f64::NAN;
