@@ -123,8 +123,9 @@ impl SmallFactors {
     /// Takes the factors from [`factor`] (`n <= SMALL`).
     pub(crate) fn set(&mut self, a: &[f64], n: usize, pivots: &[usize]) {
         debug_assert!(n <= SMALL);
-        // The padding beyond `n` is the identity; it is written only when `n` changes,
-        // and every entry inside is overwritten below.
+        // The padding beyond `n` is the identity and the entries outside each triangle
+        // are zero; both are written only when `n` changes, and every entry inside the
+        // triangles is overwritten below.
         if n != self.n {
             *self = Self { n, ..Self::default() };
         }
@@ -133,11 +134,13 @@ impl SmallFactors {
             self.order.swap(i, p);
         }
         for (i, row) in a[..n * n].chunks_exact(n).enumerate() {
-            for (j, &v) in row.iter().enumerate() {
-                self.lower[j][i] = if j < i { v } else { 0.0 };
-                self.upper[j][i] = if j > i { v } else { 0.0 };
+            for (column, &v) in self.lower.iter_mut().zip(&row[..i]) {
+                column[i] = v;
             }
             self.diagonal[i] = row[i];
+            for (column, &v) in self.upper.iter_mut().zip(row).skip(i + 1) {
+                column[i] = v;
+            }
         }
     }
 
