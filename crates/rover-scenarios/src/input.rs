@@ -73,3 +73,51 @@ impl VoltageSchedule {
         out.iter_mut().take(self.wheels).for_each(|v| *v = self.voltage_at(t));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::VoltageSchedule;
+    use crate::config::VoltageSegment;
+
+    /// Voltages compared bit for bit (they are copied from the segments, never computed).
+    fn volts(s: &VoltageSchedule, t: f64) -> u64 {
+        s.voltage_at(t).to_bits()
+    }
+
+    fn schedule(segments: &[(f64, f64)]) -> VoltageSchedule {
+        let segments = segments.iter().map(|&(until, voltage)| VoltageSegment { until, voltage }).collect();
+        VoltageSchedule::new(segments, 4).unwrap()
+    }
+
+    #[test]
+    fn the_next_change_is_the_first_instant_with_another_voltage() {
+        // Equal neighbouring segments are no change, the 0 V after the last segment is one
+        // unless the last segment is 0 V already; and whatever the period, the instant
+        // returned is the first of the grid `k * period` at which the voltage differs,
+        // the one before it still having the old voltage.
+        let s = schedule(&[(5.0, 10.0), (10.0, 6.0), (15.0, 6.0), (20.0, -2.0), (30.0, 0.0)]);
+        for period in [0.01, 0.03, 0.07, 1.0] {
+            for k in 0..2_000 {
+                let t = f64::from(k) * period;
+                let now = volts(&s, t);
+                let change = s.next_change_instant(t, period);
+                if change.is_finite() {
+                    assert!(change > t, "period {period}, t {t}: {change}");
+                    assert_ne!(volts(&s, change), now, "period {period}, t {t}: {change}");
+                    let before = change - period;
+                    assert!(before < t + 1e-12 || volts(&s, before) == now, "period {period}, t {t}: {change}");
+                    let whole = (change / period).round();
+                    assert_eq!(change.to_bits(), (whole * period).to_bits(), "on the simulation's grid");
+                } else {
+                    assert!(t + 1e-9 >= 20.0, "period {period}, t {t}");
+                }
+            }
+        }
+        let at = |s: &VoltageSchedule, t: f64| s.next_change_instant(t, 0.01).to_bits();
+        assert_eq!(at(&s, 0.0), 5f64.to_bits());
+        assert_eq!(at(&s, 5.0), 15f64.to_bits());
+        assert_eq!(at(&s, 15.0), 20f64.to_bits());
+        assert_eq!(at(&s, 25.0), f64::INFINITY.to_bits());
+        assert_eq!(at(&schedule(&[(5.0, 3.0)]), 1.0), 5f64.to_bits());
+    }
+}

@@ -458,13 +458,13 @@ impl OdeSystem for Rover {
         self.dim
     }
 
-    /// The supplied energy never feeds back, and on uniform terrain neither does the
-    /// position: the attitude, hence everything, depends only on the heading.
     /// Changes with every change of a commanded voltage, the rover's only input.
     fn input_generation(&self) -> Option<u64> {
         Some(self.input_generation)
     }
 
+    /// The supplied energy never feeds back, and on uniform terrain neither does the
+    /// position: the attitude, hence everything, depends only on the heading.
     fn is_inert(&self, i: usize) -> bool {
         i == index::ENERGY || (self.terrain.is_uniform() && (i == index::X || i == index::Y))
     }
