@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::positive;
-use crate::{FrictionError, WheelGeometry};
+use crate::{FrictionError, FrictionInput, WheelContact, WheelGeometry};
 
 /// Velocity of a wheel centre in the body frame, equation (7):
 /// `u_wc = u - r Y_n`, `v_wc = v + r X_n`.
@@ -12,6 +12,20 @@ use crate::{FrictionError, WheelGeometry};
 #[must_use]
 pub fn wheel_centre_velocity(u: f64, v: f64, r: f64, wheel: &WheelGeometry) -> (f64, f64) {
     (u - r * wheel.y, v + r * wheel.x)
+}
+
+/// A wheel's kinematics and slips (equations 7 to 10) at wheel speed `omega` (rad/s):
+/// the contact with nothing else set yet. Both friction models start from it.
+pub(crate) fn wheel_kinematics(
+    input: &FrictionInput<'_>,
+    geometry: &WheelGeometry,
+    omega: f64,
+    low_speed: &LowSpeed,
+) -> WheelContact {
+    let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, geometry);
+    let u_tan = geometry.radius * omega;
+    let slip = Slip::compute(u_wc, v_wc, u_tan, low_speed);
+    WheelContact { u_wc, v_wc, u_tan, slip_x: slip.x, slip_y: slip.y, ..WheelContact::default() }
 }
 
 /// How the slip normalisation `max(|u_wc|, |r_W omega|)` is kept away from 0/0.

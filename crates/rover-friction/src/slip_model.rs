@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check, positive};
 use crate::load::{LoadModel, LoadStatus, WeightDistribution};
-use crate::slip::{LowSpeed, Slip, magnitude, wheel_centre_velocity};
+use crate::slip::{LowSpeed, magnitude, wheel_kinematics};
 use crate::tyre::{SlipVelocity, TyreConditions, TyreModel};
 use crate::{CasterOffset, Friction, FrictionError, FrictionInput, FrictionOutput, WheelContact, WheelGeometry};
 
@@ -234,16 +234,6 @@ impl SlipFriction {
             sum_y += contact.force_y;
         }
         (sum_x, sum_y)
-    }
-
-    /// Wheel `k`'s kinematics and slips (equations 7 to 10) at wheel speed `omega`, with
-    /// nothing else set yet.
-    fn kinematics(&self, k: usize, input: &FrictionInput<'_>, omega: f64) -> WheelContact {
-        let geometry = &self.wheels[k].geometry;
-        let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, geometry);
-        let u_tan = geometry.radius * omega;
-        let slip = Slip::compute(u_wc, v_wc, u_tan, &self.params.low_speed);
-        WheelContact { u_wc, v_wc, u_tan, slip_x: slip.x, slip_y: slip.y, ..Default::default() }
     }
 
     /// Wheel `k`'s coefficients into `contact` where they do not depend on the loads, so
@@ -516,7 +506,7 @@ impl Friction for SlipFriction {
         // One pass over the wheels for everything that does not depend on the loads.
         let wheels = out.wheels.iter_mut().zip(input.wheel_speed).take(self.wheels.len());
         for (k, (contact, &omega)) in wheels.enumerate() {
-            *contact = self.kinematics(k, input, omega);
+            *contact = wheel_kinematics(input, &self.wheels[k].geometry, omega, &self.params.low_speed);
             self.fixed_coefficients(k, contact, share, state, state_derivative);
         }
 

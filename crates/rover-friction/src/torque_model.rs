@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check, non_negative, positive};
-use crate::slip::{LowSpeed, Slip, wheel_centre_velocity};
+use crate::slip::{LowSpeed, wheel_kinematics};
 use crate::{Friction, FrictionError, FrictionInput, FrictionOutput, WheelContact, WheelGeometry};
 
 /// Parameters of the torque model.
@@ -132,15 +132,7 @@ impl Friction for TorqueFriction {
             self.wheels.iter().zip(out.wheels.iter_mut()).zip(input.wheel_speed).zip(input.motor_current)
         {
             let push = self.push(wheel, current);
-            let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, &wheel.geometry);
-            let u_tan = wheel.geometry.radius * omega;
-            let slip = Slip::compute(u_wc, v_wc, u_tan, &LowSpeed::default());
             *contact = WheelContact {
-                u_wc,
-                v_wc,
-                u_tan,
-                slip_x: slip.x,
-                slip_y: slip.y,
                 force_x: push * cos_beta,
                 force_y: push * sin_beta,
                 load: share,
@@ -148,6 +140,7 @@ impl Friction for TorqueFriction {
                 load_torque: 0.0,
                 mu_x: if share > 0.0 { push * cos_beta / share } else { 0.0 },
                 mu_y: if share > 0.0 { -push * sin_beta / share } else { 0.0 },
+                ..wheel_kinematics(input, &wheel.geometry, omega, &LowSpeed::default())
             };
         }
         out.lift_off = false;
