@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 use rover_actuator::Actuator;
-use rover_dynamics::frames::PITCH_SINGULARITY_MARGIN;
+use rover_dynamics::frames::{EulerTrig, PITCH_SINGULARITY_MARGIN};
 use rover_dynamics::{Damping, FlatTerrain, RigidBody, STANDARD_GRAVITY, Terrain, gravity_restoring_trig};
 use rover_friction::{Friction, FrictionInput, FrictionOutput, WheelGeometry};
 
@@ -392,25 +392,31 @@ impl Rover {
     /// # Errors
     /// As [`OdeSystem::rhs`].
     pub fn contact(&mut self, t: f64, state: &[f64]) -> Result<&FrictionOutput, SimError> {
-        let mut scratch = std::mem::take(&mut self.scratch);
-        let result = self.rhs(t, state, &mut scratch);
-        if result.is_ok() && !self.contact_complete {
+        self.evaluate_at(t, state)?;
+        if !self.contact_complete {
             // The right-hand side asked for the forces alone; the output needs the rest.
             let trig = self.terrain.euler_trig(state[index::X], state[index::Y], state[index::PSI]);
-            let input = FrictionInput {
-                u: state[index::U],
-                v: state[index::V],
-                r: state[index::R],
-                supported_weight: self.body.mass() * self.gravity * trig.cos_theta * trig.cos_phi,
-                wheel_speed: &self.wheel_speed,
-                motor_current: &self.motor_current,
-            };
+            let weight = self.supported_weight(&trig);
+            let input = friction_input(state, weight, &self.wheel_speed, &self.motor_current);
             let friction_state = &state[self.friction_offset..];
-            self.friction.evaluate(&input, friction_state, &mut scratch[self.friction_offset..], &mut self.contact);
+            let derivative = &mut self.scratch[self.friction_offset..];
+            self.friction.evaluate(&input, friction_state, derivative, &mut self.contact);
             self.contact_complete = true;
         }
+        Ok(&self.contact)
+    }
+
+    /// Makes the last evaluation the one at `state` (answered from it when it is already).
+    fn evaluate_at(&mut self, t: f64, state: &[f64]) -> Result<(), SimError> {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let result = self.rhs(t, state, &mut scratch);
         self.scratch = scratch;
-        result.map(|()| &self.contact)
+        result
+    }
+
+    /// The weight component the ground supports, `m g cos(theta) cos(phi)` (N).
+    fn supported_weight(&self, trig: &EulerTrig) -> f64 {
+        self.body.mass() * self.gravity * trig.cos_theta * trig.cos_phi
     }
 
     /// Right-hand-side evaluations computed so far, for cost accounting: calls answered
@@ -482,12 +488,7 @@ impl OdeSystem for Rover {
         if enters.speed || (enters.current && self.friction.reads_motor_current()) {
             return Ok(false);
         }
-        if !self.last.matches(x) {
-            let mut scratch = std::mem::take(&mut self.scratch);
-            let result = self.rhs(t, x, &mut scratch);
-            self.scratch = scratch;
-            result?;
-        }
+        self.evaluate_at(t, x)?;
         let (motor, voltage, load) = (&self.wheels[k].motor, self.voltages[k], self.contact.wheels[k].load_torque);
         let len = end - start;
         let (probe, probe_derivative) = self.actuator_probe.split_at_mut(len);
@@ -529,14 +530,7 @@ impl OdeSystem for Rover {
         }
 
         let m = self.body.mass();
-        let input = FrictionInput {
-            u,
-            v,
-            r,
-            supported_weight: m * self.gravity * trig.cos_theta * trig.cos_phi,
-            wheel_speed: &self.wheel_speed,
-            motor_current: &self.motor_current,
-        };
+        let input = friction_input(x, self.supported_weight(&trig), &self.wheel_speed, &self.motor_current);
         let (friction_state, friction_derivative) = (&x[self.friction_offset..], &mut dx[self.friction_offset..]);
         self.contact_complete =
             self.friction.evaluate_forces(&input, friction_state, friction_derivative, &mut self.contact);
@@ -569,5 +563,22 @@ impl OdeSystem for Rover {
         self.last.derivative.copy_from_slice(dx);
         self.last.valid = true;
         Ok(())
+    }
+}
+
+/// What the friction model reads at `state`, from the actuators' outputs there.
+fn friction_input<'a>(
+    state: &[f64],
+    supported_weight: f64,
+    wheel_speed: &'a [f64],
+    motor_current: &'a [f64],
+) -> FrictionInput<'a> {
+    FrictionInput {
+        u: state[index::U],
+        v: state[index::V],
+        r: state[index::R],
+        supported_weight,
+        wheel_speed,
+        motor_current,
     }
 }
