@@ -34,12 +34,8 @@ fn integration(c: &mut Criterion) {
                     let Driver::Schedule(schedule) = driver else { unreachable!("the straight line is open loop") };
                     let mut voltages = vec![0.0; sim.rover().wheel_count()];
                     for _ in 0..steps {
-                        schedule.voltages_at(sim.time(), &mut voltages);
-                        // As the runner does: the voltages hold until the schedule's next change.
-                        let period = sim.control_period();
-                        sim.hold_inputs_until(
-                            schedule.next_change_instant(sim.time(), period).min(steps as f64 * period),
-                        );
+                        // As the runner does: the voltages, held until the schedule's next change.
+                        schedule.start_period(&mut sim, steps, &mut voltages);
                         sim.set_voltages(&voltages).unwrap();
                         sim.step().unwrap();
                     }

@@ -193,13 +193,7 @@ pub fn run_prepared(
     for step in 0..=steps {
         // The controller sees the state at this instant; its voltages hold for the next period.
         match &mut driver {
-            Driver::Schedule(schedule) => {
-                schedule.voltages_at(sim.time(), &mut voltages);
-                // Open loop the voltages hold until the schedule's next change: the
-                // integrator may step across the control instants before it.
-                let period = sim.control_period();
-                sim.hold_inputs_until(schedule.next_change_instant(sim.time(), period).min(steps as f64 * period));
-            }
+            Driver::Schedule(schedule) => schedule.start_period(&mut sim, steps, &mut voltages),
             Driver::Autopilot { autopilot, is_left } => {
                 let status = autopilot.step(&true_nav_state(&sim), is_left, &mut voltages);
                 max_cross_track = max_cross_track.max(status.cross_track_error.abs());
