@@ -9,6 +9,7 @@ mod lu;
 mod rk4;
 mod ros2;
 mod rosenbrock;
+mod small_inverse;
 mod stage_matrix;
 
 use std::fmt::Debug;

@@ -2,6 +2,7 @@
 //! finite-difference Jacobian reused over several steps, and the stage matrix
 //! `W = I - h gamma J`, factorised only when `J` changes or `h` leaves a reuse band.
 
+use super::small_inverse::SmallInverse;
 use super::{OdeSystem, ensure_len, lu};
 use crate::SimError;
 
@@ -29,8 +30,8 @@ pub(crate) struct StageMatrix {
     w: Vec<f64>,
     /// The factors of `w`, column-major, for the solves of a large system.
     w_columns: Vec<f64>,
-    /// The factors of `w` for the solves of a system of at most `lu::SMALL` states.
-    small: Box<lu::SmallFactors>,
+    /// The inverse of `w` for the solves of a system of at most `lu::SMALL` states.
+    small: Box<SmallInverse>,
     pivots: Vec<usize>,
     probe: Vec<f64>,
     probe_derivative: Vec<f64>,
