@@ -14,6 +14,8 @@
 //!   straight into body force, with linear ground damping.
 //!
 //! ```
+//! use std::sync::Arc;
+//!
 //! use rover_friction::*;
 //!
 //! let tyre = PaperPacejka::new(PaperPacejkaParams::default()).unwrap();
@@ -21,8 +23,10 @@
 //! let c = TyreConditions::REFERENCE;
 //! assert!((tyre.mu(0.18, &c) - 1.0).abs() < 1e-12);
 //!
+//! // One tyre shared by the four wheels, which are then evaluated together.
+//! let tyre: Arc<dyn TyreModel> = Arc::new(tyre);
 //! let wheels = [(0.1, -0.1245), (-0.1, -0.1245), (0.1, 0.1245), (-0.1, 0.1245)]
-//!     .map(|(x, y)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: Box::new(tyre) });
+//!     .map(|(x, y)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: Arc::clone(&tyre) });
 //! let model = SlipFriction::new(wheels.into(), SlipModelParams::default()).unwrap();
 //! let mut out = FrictionOutput::with_wheels(4);
 //! let omega = [10.0; 4];

@@ -1,5 +1,7 @@
 //! The paper's slip-based friction model, section III.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check, positive};
@@ -104,8 +106,10 @@ impl SlipModelParams {
 pub struct SlipWheel {
     /// Position and radius.
     pub geometry: WheelGeometry,
-    /// Friction-coefficient model of this wheel's tyre.
-    pub tyre: Box<dyn TyreModel>,
+    /// Friction-coefficient model of this wheel's tyre. Wheels may share one instance
+    /// (`Arc::clone`): the slip model then evaluates their coefficients together, in one
+    /// vectorised batch where the model has one ([`TyreModel::mu_over_slip_batch`]).
+    pub tyre: Arc<dyn TyreModel>,
 }
 
 /// Friction from slip: weight distribution (equations 3-5), wheel-centre velocities (7),
@@ -132,7 +136,13 @@ pub struct SlipFriction {
     /// Whether some wheel's coefficients must be evaluated in every pass of the
     /// weight-transfer loop.
     any_load_dependent: bool,
+    /// Whether every wheel shares one load-free tyre whose coefficients come from the
+    /// resultant rule, so that one batch gives them all ([`SlipFriction::shared_coefficients`]).
+    shared_curve: bool,
 }
+
+/// The most wheels whose coefficients are evaluated in one batch (on the stack).
+const MAX_SHARED_WHEELS: usize = 8;
 
 /// When the slip model evaluates a wheel's coefficients, fixed by its tyre.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -191,7 +201,18 @@ impl SlipFriction {
         }
         let facts: Vec<TyreFacts> = wheels.iter().map(|w| TyreFacts::of(w.tyre.as_ref())).collect();
         let any_load_dependent = facts.iter().any(|f| f.coefficients == Coefficients::LoadDependent);
-        Ok(Self { wheels, params, distribution, state_offsets, facts, any_load_dependent })
+        let shared_curve = wheels.len() <= MAX_SHARED_WHEELS
+            && wheels.first().is_some_and(|first| {
+                let resultant = match params.combined {
+                    CombinedSlip::Resultant => true,
+                    CombinedSlip::Model => first.tyre.as_combined().is_none(),
+                    CombinedSlip::FrictionEllipse => false,
+                };
+                resultant
+                    && facts[0].coefficients == Coefficients::LoadFree
+                    && wheels.iter().all(|w| Arc::ptr_eq(&w.tyre, &first.tyre))
+            });
+        Ok(Self { wheels, params, distribution, state_offsets, facts, any_load_dependent, shared_curve })
     }
 
     /// The entries of the model's state that belong to wheel `wheel` (empty for a tyre
@@ -265,6 +286,24 @@ impl SlipFriction {
                 [contact.mu_x, contact.mu_y] = self.combine(tyre, contact.slip_x, contact.slip_y, &conditions);
             }
             Coefficients::LoadDependent => {}
+        }
+    }
+
+    /// Every wheel's coefficients into `contacts` when all share one load-free tyre under
+    /// the resultant rule: equation (14) as in [`SlipFriction::combine`], the tyre asked
+    /// once for all the resultant slips. The same values, bit for bit, as wheel by wheel.
+    fn shared_coefficients(&self, contacts: &mut [WheelContact], share: f64) {
+        let n = contacts.len();
+        let mut slips = [0.0; MAX_SHARED_WHEELS];
+        let mut conditions = [TyreConditions::REFERENCE; MAX_SHARED_WHEELS];
+        for ((slip, condition), contact) in slips.iter_mut().zip(&mut conditions).zip(contacts.iter()) {
+            *slip = magnitude(contact.slip_x, contact.slip_y);
+            *condition = TyreConditions { load: share, speed: magnitude(contact.u_wc, contact.v_wc) };
+        }
+        let mut per_slip = [0.0; MAX_SHARED_WHEELS];
+        self.wheels[0].tyre.mu_over_slip_batch(&slips[..n], &conditions[..n], &mut per_slip[..n]);
+        for (contact, &per_slip) in contacts.iter_mut().zip(&per_slip) {
+            [contact.mu_x, contact.mu_y] = [per_slip * contact.slip_x, self.params.k_y * per_slip * contact.slip_y];
         }
     }
 
@@ -507,7 +546,12 @@ impl Friction for SlipFriction {
         let wheels = out.wheels.iter_mut().zip(input.wheel_speed).take(self.wheels.len());
         for (k, (contact, &omega)) in wheels.enumerate() {
             *contact = wheel_kinematics(input, &self.wheels[k].geometry, omega, &self.params.low_speed);
-            self.fixed_coefficients(k, contact, share, state, state_derivative);
+            if !self.shared_curve {
+                self.fixed_coefficients(k, contact, share, state, state_derivative);
+            }
+        }
+        if self.shared_curve {
+            self.shared_coefficients(&mut out.wheels[..self.wheels.len()], share);
         }
 
         let FrictionOutput { wheels: contacts, workspace: loads, .. } = out;

@@ -1,6 +1,8 @@
 //! Physics of the paper's slip friction model (section III): symmetry,
 //! dissipation, friction limits, the weight-transfer loop and the body wrench.
 
+use std::sync::Arc;
+
 use approx::{assert_abs_diff_eq, assert_relative_eq};
 use proptest::prelude::*;
 use rover_friction::{
@@ -26,7 +28,7 @@ fn tyre() -> PaperPacejka {
 }
 
 fn model_with(params: SlipModelParams) -> SlipFriction {
-    let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Box::new(tyre()) });
+    let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Arc::new(tyre()) });
     SlipFriction::new(wheels.into(), params).unwrap()
 }
 
@@ -410,7 +412,7 @@ fn invalid_slip_model_parameters_are_named() {
     for (params, field) in cases {
         let error = params.validate().unwrap_err();
         assert!(error.to_string().contains(field), "{error}");
-        let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Box::new(tyre()) });
+        let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Arc::new(tyre()) });
         assert!(SlipFriction::new(wheels.into(), params).is_err());
     }
     let caster = SlipModelParams { caster: CasterOffset::Constant { trail: -0.01 }, ..SlipModelParams::default() };
@@ -451,7 +453,7 @@ proptest! {
         let load_model = if compliant { LoadModel::Compliant } else { LoadModel::Product };
         let params = SlipModelParams { load_model, ..SlipModelParams::default() };
         let fast = evaluate(&model_with(params), &s);
-        let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Box::new(DeclaredLoadDependent(tyre())) });
+        let wheels = GEOMETRY.map(|geometry| SlipWheel { geometry, tyre: Arc::new(DeclaredLoadDependent(tyre())) });
         let general = evaluate(&SlipFriction::new(wheels.into(), params).unwrap(), &s);
         prop_assert!(fast.load_converged && general.load_converged);
         if !fast.lift_off {

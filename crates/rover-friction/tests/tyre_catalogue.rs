@@ -3,6 +3,7 @@
 //! analytic derivatives, validation, the file format, and tyre states in the slip model.
 
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::Arc;
 
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
@@ -270,6 +271,22 @@ proptest! {
     }
 
     #[test]
+    fn per_slip_batch_is_the_scalar_one(
+        spec in any_model(), cases in proptest::collection::vec((slip(), conditions()), 0..12),
+    ) {
+        // The slip model asks for the wheels sharing a tyre at once, each wheel under its
+        // own conditions; the answer must be wheel by wheel's, to the bit.
+        let tyre = build(&spec);
+        let (slips, conditions): (Vec<f64>, Vec<TyreConditions>) = cases.into_iter().unzip();
+        let mut out = vec![f64::NAN; slips.len()];
+        tyre.mu_over_slip_batch(&slips, &conditions, &mut out);
+        for ((&s, c), &per_slip) in slips.iter().zip(&conditions).zip(&out) {
+            let scalar = tyre.mu_over_slip(s, c);
+            prop_assert!(per_slip.to_bits() == scalar.to_bits(), "{spec:?} at {s}, {c:?}: {per_slip} vs {scalar}");
+        }
+    }
+
+    #[test]
     fn a_model_declared_load_free_ignores_the_load(
         spec in any_model(), s in slip(), sy in slip(), c in conditions(), other_load in 0.0..1e4f64,
     ) {
@@ -375,7 +392,7 @@ const WEIGHT: f64 = 21.0719;
 fn slip_friction(spec: &TyreSpec, combined: CombinedSlip) -> SlipFriction {
     let wheels = LAYOUT
         .iter()
-        .map(|&(x, y)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: build(spec) })
+        .map(|&(x, y)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: build(spec).into() })
         .collect();
     let params = SlipModelParams { combined, ..SlipModelParams::default() };
     SlipFriction::new(wheels, params).unwrap()
@@ -431,6 +448,38 @@ proptest! {
             prop_assert!(power <= 1e-12, "{spec:?} {combined:?}: power {power} at {w:?}");
             prop_assert!((w.force_x - w.mu_x * w.load).abs() <= 1e-12 && (w.force_y + w.mu_y * w.load).abs() <= 1e-12);
         }
+    }
+
+    #[test]
+    fn wheels_sharing_one_tyre_get_the_forces_of_one_tyre_each(
+        spec in any_model(), combined in combined_rule(), (velocity, omega) in motion(),
+    ) {
+        // One instance on every wheel lets the slip model evaluate the wheels together
+        // (SlipFriction::shared_coefficients); it must change nothing, to the bit.
+        let shared: Arc<dyn TyreModel> = build(&spec).into();
+        let wheels = LAYOUT
+            .iter()
+            .map(|&(x, y)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: Arc::clone(&shared) })
+            .collect();
+        let params = SlipModelParams { combined, ..SlipModelParams::default() };
+        let together = SlipFriction::new(wheels, params).unwrap();
+        let apart = slip_friction(&spec, combined);
+        let n = apart.state_len();
+        let state: Vec<f64> = (0..n).map(|i| 1e-5 * (i as f64 - 1.5)).collect();
+        let (mut d_together, mut d_apart) = (vec![0.0; n], vec![0.0; n]);
+        let a = evaluate(&together, velocity, omega, &state, &mut d_together);
+        let b = evaluate(&apart, velocity, omega, &state, &mut d_apart);
+        let bits = |out: &FrictionOutput| {
+            let mut v = vec![out.force_x.to_bits(), out.force_y.to_bits(), out.moment_z.to_bits()];
+            for w in &out.wheels {
+                for x in [w.load, w.mu_x, w.mu_y, w.force_x, w.force_y, w.aligning_moment, w.slip_x, w.slip_y] {
+                    v.push(x.to_bits());
+                }
+            }
+            v
+        };
+        prop_assert_eq!(bits(&a), bits(&b), "{:?} {:?}", spec, combined);
+        prop_assert_eq!(d_together.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), d_apart.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
     }
 
     #[test]
@@ -526,7 +575,7 @@ fn mixed_tyres_get_state_slices_only_where_they_have_states() {
     let wheels = LAYOUT
         .iter()
         .zip(&specs)
-        .map(|(&(x, y), spec)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: build(spec) })
+        .map(|(&(x, y), spec)| SlipWheel { geometry: WheelGeometry { x, y, radius: 0.0635 }, tyre: build(spec).into() })
         .collect();
     let model = SlipFriction::new(wheels, SlipModelParams::default()).unwrap();
     assert_eq!(model.state_len(), 4);

@@ -1,8 +1,11 @@
 //! From a [`Scenario`] to a ready [`Simulation`]: every value is validated here, with
 //! errors that name its full key path.
 
+use std::sync::Arc;
+
 use rover_actuator::DcMotor;
 use rover_dynamics::{Damping, FlatTerrain, HeightMap, InclinedPlane, RigidBody, Terrain};
+use rover_friction::tyre::{TyreModel, TyreSpec};
 use rover_friction::{Friction, SlipFriction, SlipWheel, TorqueFriction, TorqueWheel, WheelGeometry};
 use rover_gnc::{Autopilot, validate_waypoints};
 use rover_sim::{RoverBuilder, Simulation};
@@ -122,13 +125,21 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     rover_config.torque.validate().map_err(|e| at("rover.torque", e))?;
     let friction: Box<dyn Friction> = match kind {
         FrictionKind::Slip => {
-            let wheels = rover_config
-                .wheels
-                .iter()
-                .zip(&geometries)
-                .map(|(w, &geometry)| Ok(SlipWheel { geometry, tyre: w.tyre.build()? }))
-                .collect::<Result<Vec<_>, rover_friction::FrictionError>>()
-                .map_err(|e| at("rover.wheels", e))?;
+            // Wheels with the same tyre share one instance, which the slip model then
+            // evaluates for all of them at once.
+            let mut tyres: Vec<(TyreSpec, Arc<dyn TyreModel>)> = Vec::new();
+            let mut wheels = Vec::with_capacity(geometries.len());
+            for (w, &geometry) in rover_config.wheels.iter().zip(&geometries) {
+                let tyre = match tyres.iter().find(|(spec, _)| *spec == w.tyre) {
+                    Some((_, tyre)) => Arc::clone(tyre),
+                    None => {
+                        let tyre: Arc<dyn TyreModel> = w.tyre.build().map_err(|e| at("rover.wheels", e))?.into();
+                        tyres.push((w.tyre, Arc::clone(&tyre)));
+                        tyre
+                    }
+                };
+                wheels.push(SlipWheel { geometry, tyre });
+            }
             Box::new(SlipFriction::new(wheels, slip_params).map_err(|e| at("rover", e))?)
         }
         FrictionKind::Torque => {

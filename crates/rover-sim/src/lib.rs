@@ -6,6 +6,8 @@
 //! each control period (a zero-order hold), using any [`Integrator`].
 //!
 //! ```
+//! use std::sync::Arc;
+//!
 //! use rover_actuator::{DcMotor, DcMotorParams};
 //! use rover_dynamics::{Damping, RigidBody};
 //! use rover_friction::*;
@@ -13,8 +15,8 @@
 //!
 //! let layout = [(0.1, -0.1245), (-0.1, -0.1245), (0.1, 0.1245), (-0.1, 0.1245)]
 //!     .map(|(x, y)| WheelGeometry { x, y, radius: 0.0635 });
-//! let tyre = PaperPacejka::new(PaperPacejkaParams::default()).unwrap();
-//! let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Box::new(tyre) }).collect();
+//! let tyre: Arc<dyn TyreModel> = Arc::new(PaperPacejka::new(PaperPacejkaParams::default()).unwrap());
+//! let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Arc::clone(&tyre) }).collect();
 //! let friction = SlipFriction::new(wheels, SlipModelParams::default()).unwrap();
 //! let mut builder = RoverBuilder::new(RigidBody::new(2.148, [0.0140, 0.0252, 0.0334]).unwrap())
 //!     .damping(Damping::air_drag(1.29, 0.89, 0.0316).unwrap())

@@ -2,10 +2,14 @@
 
 mod common;
 
+use std::sync::Arc;
+
 use proptest::prelude::*;
 use rover_actuator::{DcMotor, DcMotorParams};
 use rover_dynamics::{Damping, InclinedPlane, RigidBody};
-use rover_friction::{PaperPacejka, PaperPacejkaParams, SlipFriction, SlipModelParams, SlipWheel, WheelGeometry};
+use rover_friction::{
+    PaperPacejka, PaperPacejkaParams, SlipFriction, SlipModelParams, SlipWheel, TyreModel, WheelGeometry,
+};
 use rover_sim::{IntegratorConfig, RosenbrockSettings, RoverBuilder, Simulation, Snapshot, Tolerances};
 
 #[derive(Debug, Clone)]
@@ -74,8 +78,9 @@ proptest! {
             supply_limit: 12.0,
         };
         let layout = [(0.1, -0.1245), (-0.1, -0.1245), (0.1, 0.1245), (-0.1, 0.1245)].map(|(x, y)| WheelGeometry { x, y, radius: 0.0635 });
-        let tyre = PaperPacejka::new(PaperPacejkaParams { mu_max: c.mu_max, b: c.b, c: 1.9, s_crit: 1.5 / c.b }).unwrap();
-        let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Box::new(tyre) }).collect();
+        let tyre: Arc<dyn TyreModel> =
+            Arc::new(PaperPacejka::new(PaperPacejkaParams { mu_max: c.mu_max, b: c.b, c: 1.9, s_crit: 1.5 / c.b }).unwrap());
+        let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Arc::clone(&tyre) }).collect();
         let friction = SlipFriction::new(wheels, SlipModelParams::default()).unwrap();
         let drag = Damping::air_drag(1.29, 0.89, 0.0316).unwrap();
         let mut builder = RoverBuilder::new(RigidBody::new(c.mass, [0.0065 * c.mass, 0.0117 * c.mass, 0.0155 * c.mass]).unwrap())

@@ -10,6 +10,8 @@
 //! cargo run --release -p example-custom-tyre-model [-- OUT_DIR]
 //! ```
 
+use std::sync::Arc;
+
 use rover_actuator::{DcMotor, DcMotorParams};
 use rover_dynamics::{Damping, InclinedPlane, RigidBody};
 use rover_friction::{
@@ -80,7 +82,8 @@ fn main() -> anyhow::Result<()> {
         y,
         radius: 0.0635,
     });
-    let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Box::new(regolith) }).collect();
+    let regolith: Arc<dyn TyreModel> = Arc::new(regolith);
+    let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Arc::clone(&regolith) }).collect();
     let friction = SlipFriction::new(wheels, SlipModelParams::default())?;
     let mut builder = RoverBuilder::new(RigidBody::new(2.148, [0.0140, 0.0252, 0.0334])?)
         .damping(Damping::air_drag(1.29, 0.89, 0.0316)?)

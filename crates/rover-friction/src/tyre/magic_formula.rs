@@ -174,6 +174,14 @@ impl TyreModel for MagicFormula {
         simd::map(self, slips, out);
     }
 
+    /// The coefficients in one vectorised batch (neither `mu` nor the slope at zero reads
+    /// the conditions), then divided by the slips.
+    fn mu_over_slip_batch(&self, slips: &[f64], _conditions: &[TyreConditions], out: &mut [f64]) {
+        let n = slips.len().min(out.len());
+        simd::map(self, &slips[..n], &mut out[..n]);
+        super::per_slip_from_mu(&slips[..n], self.slope_at_zero(&TyreConditions::REFERENCE), &mut out[..n]);
+    }
+
     fn parameters(&self) -> Vec<(&'static str, f64)> {
         let p = self.params;
         vec![("b", p.b), ("c", p.c), ("d", p.d), ("e", p.e), ("s_h", p.s_h), ("s_v", p.s_v)]

@@ -63,6 +63,19 @@ impl TyreConditions {
     pub const REFERENCE: Self = Self { load: 2.148 * 9.81 / 4.0, speed: 0.0 };
 }
 
+/// Below this slip, [`TyreModel::mu_over_slip`] is the slope at zero rather than a
+/// quotient of two tiny numbers.
+const ZERO_SLIP: f64 = 1e-9;
+
+/// `out[i] = mu_i / slips[i]` for the coefficients `mu_i` already in `out`, with the rule
+/// of [`TyreModel::mu_over_slip`] at tiny slips: for models whose `mu` and slope at zero
+/// read no conditions, so that `mu_batch` can fill `out` first.
+fn per_slip_from_mu(slips: &[f64], slope_at_zero: f64, out: &mut [f64]) {
+    for (value, &slip) in out.iter_mut().zip(slips) {
+        *value = if slip.abs() < ZERO_SLIP { slope_at_zero } else { *value / slip };
+    }
+}
+
 /// A friction-coefficient model: `mu(S)` for a (resultant) slip `S`.
 ///
 /// Implementations must be odd in the slip where the physics is symmetric,
@@ -99,7 +112,18 @@ pub trait TyreModel: Send + Sync + Debug {
     /// `mu(S) / S`, the per-slip coefficient used by the combined-slip rule of
     /// equation (14); continuous at `S = 0`, where it is the slope at zero.
     fn mu_over_slip(&self, slip: f64, conditions: &TyreConditions) -> f64 {
-        if slip.abs() < 1e-9 { self.slope_at_zero(conditions) } else { self.mu(slip, conditions) / slip }
+        if slip.abs() < ZERO_SLIP { self.slope_at_zero(conditions) } else { self.mu(slip, conditions) / slip }
+    }
+
+    /// [`TyreModel::mu_over_slip`] at every slip of `slips`, each under its own
+    /// conditions, into `out` (all three of one length), without allocating: the slip
+    /// model asks it for all the wheels that share one tyre at once. The default loops
+    /// over `mu_over_slip`; a model with a vectorised [`TyreModel::mu_batch`] overrides
+    /// it with the same values, bit for bit (a property test checks every model).
+    fn mu_over_slip_batch(&self, slips: &[f64], conditions: &[TyreConditions], out: &mut [f64]) {
+        for ((per_slip, &slip), conditions) in out.iter_mut().zip(slips).zip(conditions) {
+            *per_slip = self.mu_over_slip(slip, conditions);
+        }
     }
 
     /// Evaluates `mu` for every slip of `slips` into `out` (same length), without allocating.

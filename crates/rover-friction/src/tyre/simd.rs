@@ -294,7 +294,22 @@ mod x86 {
 
     #[target_feature(enable = "avx512f")]
     pub(super) fn avx512<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
-        packs_out_of_line::<32>(xs, out, |x| avx512_pack(kernel, x));
+        // A batch of a few values (the slip model's wheels) fits one vector: a pack of
+        // 32 would evaluate 28 lanes of padding.
+        if xs.len().min(out.len()) <= SHORT {
+            packs_out_of_line::<SHORT>(xs, out, |x| avx512_short_pack(kernel, x));
+        } else {
+            packs_out_of_line::<32>(xs, out, |x| avx512_pack(kernel, x));
+        }
+    }
+
+    /// Lanes of one AVX-512 vector.
+    const SHORT: usize = 8;
+
+    #[target_feature(enable = "avx512f")]
+    #[inline(never)]
+    fn avx512_short_pack<K: LaneKernel>(kernel: &K, x: &[f64; SHORT]) -> [f64; SHORT] {
+        kernel.eval(Pack(*x)).0
     }
 
     #[target_feature(enable = "avx512f")]

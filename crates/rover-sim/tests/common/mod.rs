@@ -1,11 +1,13 @@
 //! Shared construction of the reference rover for the tests.
 #![allow(dead_code)] // Shared by several test binaries; each uses a part of it.
 
+use std::sync::Arc;
+
 use rover_actuator::{DcMotor, DcMotorParams};
 use rover_dynamics::{Damping, RigidBody, Terrain};
 use rover_friction::{
     Friction, FrictionInput, FrictionOutput, PaperPacejka, PaperPacejkaParams, SlipFriction, SlipModelParams,
-    SlipWheel, TorqueFriction, TorqueModelParams, TorqueWheel, WheelGeometry,
+    SlipWheel, TorqueFriction, TorqueModelParams, TorqueWheel, TyreModel, WheelGeometry,
 };
 use rover_sim::{IntegratorConfig, RosenbrockSettings, Rover, RoverBuilder, Simulation, Tolerances};
 
@@ -20,8 +22,8 @@ pub fn layout() -> Vec<WheelGeometry> {
 }
 
 pub fn slip_friction(layout: &[WheelGeometry]) -> Box<dyn Friction> {
-    let tyre = PaperPacejka::new(PaperPacejkaParams::default()).unwrap();
-    let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Box::new(tyre) }).collect();
+    let tyre: Arc<dyn TyreModel> = Arc::new(PaperPacejka::new(PaperPacejkaParams::default()).unwrap());
+    let wheels = layout.iter().map(|&geometry| SlipWheel { geometry, tyre: Arc::clone(&tyre) }).collect();
     Box::new(SlipFriction::new(wheels, SlipModelParams::default()).unwrap())
 }
 
