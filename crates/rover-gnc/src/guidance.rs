@@ -6,6 +6,7 @@
 
 use std::fmt::Debug;
 
+use crate::waypoints::magnitude;
 use crate::{GncError, NavState, Waypoint, WaypointManager};
 
 /// Segments shorter than this (m) have no defined direction.
@@ -59,7 +60,14 @@ impl PathSegment {
     /// Length (m).
     #[must_use]
     pub fn length(&self) -> f64 {
-        (self.to.x - self.from.x).hypot(self.to.y - self.from.y)
+        magnitude(self.to.x - self.from.x, self.to.y - self.from.y)
+    }
+
+    /// `(cos(pi_p), sin(pi_p))`, the unit vector along the segment, taken from its ends
+    /// without the trigonometry; `None` for a degenerate segment.
+    fn direction(&self) -> Option<(f64, f64)> {
+        let length = self.length();
+        (length >= MIN_SEGMENT_LENGTH).then(|| ((self.to.x - self.from.x) / length, (self.to.y - self.from.y) / length))
     }
 
     /// Path angle `pi_p = atan2(y_{k+1} - y_k, x_{k+1} - x_k)` (rad), from
@@ -80,20 +88,14 @@ impl PathSegment {
     /// right). Zero for a degenerate segment.
     #[must_use]
     pub fn cross_track_error(&self, x: f64, y: f64) -> f64 {
-        self.path_angle().map_or(0.0, |pi_p| {
-            let (s, c) = pi_p.sin_cos();
-            -(x - self.from.x) * s + (y - self.from.y) * c
-        })
+        self.direction().map_or(0.0, |(c, s)| -(x - self.from.x) * s + (y - self.from.y) * c)
     }
 
     /// Along-track distance `(x - x_k) cos(pi_p) + (y - y_k) sin(pi_p)` (m)
     /// of the point's projection from the start; zero for a degenerate segment.
     #[must_use]
     pub fn along_track_distance(&self, x: f64, y: f64) -> f64 {
-        self.path_angle().map_or(0.0, |pi_p| {
-            let (s, c) = pi_p.sin_cos();
-            (x - self.from.x) * c + (y - self.from.y) * s
-        })
+        self.direction().map_or(0.0, |(c, s)| (x - self.from.x) * c + (y - self.from.y) * s)
     }
 }
 

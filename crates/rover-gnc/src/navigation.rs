@@ -40,13 +40,13 @@ impl NavState {
     /// Speed over ground `sqrt(u^2 + v^2)` (m/s), unsigned.
     #[must_use]
     pub fn speed(&self) -> f64 {
-        self.u.hypot(self.v)
+        crate::waypoints::magnitude(self.u, self.v)
     }
 
     /// Speed over ground with the sign of the surge velocity (m/s): negative when rolling backwards.
     #[must_use]
     pub fn signed_speed(&self) -> f64 {
-        self.u.hypot(self.v).copysign(self.u)
+        self.speed().copysign(self.u)
     }
 
     /// True when every field is finite.

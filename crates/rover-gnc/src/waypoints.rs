@@ -28,8 +28,15 @@ impl Waypoint {
     /// Distance from `(x, y)` to this waypoint (m).
     #[must_use]
     pub fn distance_from(&self, x: f64, y: f64) -> f64 {
-        (self.x - x).hypot(self.y - y)
+        magnitude(self.x - x, self.y - y)
     }
+}
+
+/// `sqrt(x^2 + y^2)` without `hypot`'s guard against overflow, which costs several times
+/// a square root at every control period: distances and speeds here are far below 1e150.
+#[inline]
+pub(crate) fn magnitude(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
 }
 
 /// Checks a waypoint list: non-empty, every coordinate finite.

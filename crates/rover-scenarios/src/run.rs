@@ -1,5 +1,6 @@
 //! Running a scenario and summarising the run.
 
+use rover_friction::slip::magnitude;
 use rover_gnc::NavState;
 use rover_sim::rover::index;
 use rover_sim::{Simulation, Snapshot};
@@ -118,12 +119,12 @@ struct SlipStatistics {
 
 impl SlipStatistics {
     fn record(&mut self, snapshot: &Snapshot) {
-        let speed = snapshot.nu[0].hypot(snapshot.nu[1]);
+        let speed = magnitude(snapshot.nu[0], snapshot.nu[1]);
         if speed < MOVING_SPEED {
             return;
         }
         let n = snapshot.wheels.len().max(1) as f64;
-        let slip = snapshot.wheels.iter().map(|w| w.contact.slip_x.hypot(w.contact.slip_y)).sum::<f64>() / n;
+        let slip = snapshot.wheels.iter().map(|w| magnitude(w.contact.slip_x, w.contact.slip_y)).sum::<f64>() / n;
         let bucket = if snapshot.nu[5].abs() >= TURNING_YAW_RATE { &mut self.turning } else { &mut self.straight };
         bucket.0 += slip;
         bucket.1 += 1;
@@ -209,7 +210,7 @@ pub fn run_prepared(
             }
         };
         let (u, v) = (snapshot.nu[0], snapshot.nu[1]);
-        let speed = u.hypot(v);
+        let speed = magnitude(u, v);
         if speed >= MOVING_SPEED {
             max_sideslip = max_sideslip.max((v / speed).clamp(-1.0, 1.0).asin().abs().to_degrees());
         }
