@@ -442,7 +442,11 @@ impl Rover {
     /// Mechanical energy: body and wheel kinetic energy plus potential energy of the CoG (J).
     #[must_use]
     pub fn mechanical_energy(&self, state: &[f64]) -> f64 {
-        let kin = self.kinematics(state);
+        self.mechanical_energy_with(state, &self.kinematics(state))
+    }
+
+    /// [`Rover::mechanical_energy`] with the kinematics of `state` already at hand.
+    pub(crate) fn mechanical_energy_with(&self, state: &[f64], kin: &Kinematics) -> f64 {
         let [_, _, iz] = self.body.inertia();
         let m = self.body.mass();
         let body = 0.5 * m * (kin.nu[0].powi(2) + kin.nu[1].powi(2)) + 0.5 * iz * kin.nu[5].powi(2);

@@ -201,7 +201,7 @@ impl Simulation {
         self.snapshot.eta = kinematics.eta.into();
         self.snapshot.nu = kinematics.nu.into();
         self.snapshot.supply_energy = self.state[index::ENERGY];
-        self.snapshot.mechanical_energy = self.rover.mechanical_energy(&self.state);
+        self.snapshot.mechanical_energy = self.rover.mechanical_energy_with(&self.state, &kinematics);
         self.snapshot.lift_off = lift_off;
         self.snapshot.load_converged = load_converged;
         Ok(&self.snapshot)

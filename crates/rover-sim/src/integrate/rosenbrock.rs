@@ -208,8 +208,8 @@ impl Integrator for Rosenbrock23 {
                 *k3 = step / 6.0 * (k1 - 2.0 * k2 + *k3);
             }
             let err = tol.error_norm(&self.k3, x, &self.next);
-            // err^(-1/3), as a cube root: several times cheaper than `powf`.
-            let factor = if err > 0.0 { (0.9 / err.cbrt()).clamp(0.2, 5.0) } else { 5.0 };
+            // (`powf`: the standard library's `cbrt` measured slower.)
+            let factor = if err > 0.0 { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
             if err <= 1.0 && err.is_finite() {
                 // `next` keeps the step's start, for the continuous extension.
                 std::mem::swap(&mut self.state, &mut self.next);

@@ -5,8 +5,9 @@
 //! division, a broadcast, a multiply and a subtract), some 60 cycles per unknown for the
 //! rover's 15 states, whatever the vector width. A product with the inverse has no such
 //! chain: its columns are summed in independent lanes. The Rosenbrock methods solve
-//! three to four times per factorisation, so forming the inverse (from the LU factors, by
-//! row operations on whole rows) pays for itself at once. Its rounding error is of order
+//! several times per factorisation, and Gauss-Jordan elimination on whole padded rows
+//! forms the inverse in about the time of an LU factorisation by scalar rows, so it pays
+//! for itself at once. Its rounding error is of order
 //! `cond(W) eps`, far below any integration tolerance; `W = I - h gamma J` is close to the
 //! identity where the steps are short and well conditioned where they are long (its
 //! eigenvalues `1 - h gamma lambda` have positive real parts for the stable rover).
@@ -28,20 +29,21 @@ impl Default for SmallInverse {
 }
 
 impl SmallInverse {
-    /// Forms the inverse from the row-major LU factors of [`super::lu::factor`] (`n <=
-    /// SMALL`, `pivots[i]` the row swapped into row `i`).
-    pub(crate) fn set(&mut self, factors: &[f64], n: usize, pivots: &[usize]) {
+    /// Inverts the row-major `n x n` matrix `a` (`n <= SMALL`) by Gauss-Jordan elimination
+    /// with partial pivoting. Returns false, leaving the inverse unusable, if `a` is
+    /// singular to working precision.
+    pub(crate) fn invert(&mut self, a: &[f64], n: usize) -> bool {
         debug_assert!(n <= SMALL);
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
-                return self.set_avx512(factors, n, pivots);
+                return self.invert_avx512(a, n);
             }
             if std::arch::is_x86_feature_detected!("avx2") {
-                return self.set_avx2(factors, n, pivots);
+                return self.invert_avx2(a, n);
             }
         }
-        self.set_portable(factors, n, pivots);
+        self.invert_portable(a, n)
     }
 
     /// Solves `W x = b` in place (`b` of length `n`), with the widest vectors the CPU has.
@@ -60,26 +62,26 @@ impl SmallInverse {
 
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
-    fn set_avx512(&mut self, factors: &[f64], n: usize, pivots: &[usize]) {
+    fn invert_avx512(&mut self, a: &[f64], n: usize) -> bool {
         #[target_feature(enable = "avx512f")]
-        fn kernel(inverse: &mut SmallInverse, factors: &[f64], n: usize, pivots: &[usize]) {
-            inverse.set_portable(factors, n, pivots);
+        fn kernel(inverse: &mut SmallInverse, a: &[f64], n: usize) -> bool {
+            inverse.invert_portable(a, n)
         }
         // SAFETY: the caller checked at run time that the CPU has AVX-512F, the only
         // feature the kernel is compiled for.
-        unsafe { kernel(self, factors, n, pivots) }
+        unsafe { kernel(self, a, n) }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
-    fn set_avx2(&mut self, factors: &[f64], n: usize, pivots: &[usize]) {
+    fn invert_avx2(&mut self, a: &[f64], n: usize) -> bool {
         #[target_feature(enable = "avx2")]
-        fn kernel(inverse: &mut SmallInverse, factors: &[f64], n: usize, pivots: &[usize]) {
-            inverse.set_portable(factors, n, pivots);
+        fn kernel(inverse: &mut SmallInverse, a: &[f64], n: usize) -> bool {
+            inverse.invert_portable(a, n)
         }
         // SAFETY: the caller checked at run time that the CPU has AVX2, the only feature
         // the kernel is compiled for.
-        unsafe { kernel(self, factors, n, pivots) }
+        unsafe { kernel(self, a, n) }
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -106,59 +108,66 @@ impl SmallInverse {
         unsafe { kernel(self, b) }
     }
 
-    /// `W^-1 = U^-1 L^-1 P` for `P W = L U`: the rows of `P` (the identity with the
-    /// pivots' swaps) reduced by the forward pass of `L` (unit lower) and then the
-    /// backward pass of `U`, a whole row of `SMALL` lanes per operation. The same IEEE operations in the same
-    /// order on every path (no fused multiply-add), so every vector width gives the same
-    /// bits.
+    /// Gauss-Jordan in place on rows padded to `SMALL` lanes, a whole row per operation:
+    /// at column `k`, the row with the largest entry there is swapped into row `k`, the
+    /// pivot row is divided by its pivot and subtracted from every other row, and column
+    /// `k` takes the corresponding entries of the inverse (the pivot's reciprocal, minus
+    /// the multipliers over the pivot). The rows so reduced are the inverse of the
+    /// row-swapped matrix, `(P A)^-1 = A^-1 P^-1`; undoing the swaps on the columns, last
+    /// first, gives `A^-1`. The same IEEE operations in the same order on every path (no
+    /// fused multiply-add), so every vector width gives the same bits.
     #[inline(always)]
-    fn set_portable(&mut self, factors: &[f64], n: usize, pivots: &[usize]) {
-        let a = &factors[..n * n];
-        let mut order: [usize; SMALL] = std::array::from_fn(|i| i);
-        for (i, &p) in pivots[..n].iter().enumerate() {
-            order.swap(i, p);
-        }
+    fn invert_portable(&mut self, a: &[f64], n: usize) -> bool {
         let mut rows = [[0.0; SMALL]; SMALL];
-        for (row, &k) in rows.iter_mut().zip(&order[..n]) {
-            row[k] = 1.0;
+        for (row, values) in rows.iter_mut().zip(a[..n * n].chunks_exact(n)) {
+            row[..n].copy_from_slice(values);
         }
-        for j in 0..n {
-            let (done, rest) = rows.split_at_mut(j + 1);
-            let pivot_row = &done[j];
-            for (i, row) in (j + 1..n).zip(rest.iter_mut()) {
-                let l = a[i * n + j];
-                for (x, &p) in row.iter_mut().zip(pivot_row) {
-                    *x -= l * p;
+        let mut swaps = [0; SMALL];
+        for k in 0..n {
+            let (mut best, mut best_abs) = (k, rows[k][k].abs());
+            for (i, row) in rows.iter().enumerate().take(n).skip(k + 1) {
+                if row[k].abs() > best_abs {
+                    (best, best_abs) = (i, row[k].abs());
+                }
+            }
+            if best_abs == 0.0 || !best_abs.is_finite() {
+                return false;
+            }
+            swaps[k] = best;
+            rows.swap(k, best);
+            let reciprocal = 1.0 / rows[k][k];
+            // Entry `k` of every row is replaced rather than stored to: a scalar store
+            // into a row that is then read as vectors stalls the load. `keep` is 0 in
+            // lane `k`, 1 elsewhere (multiplying by 1 or adding 0 is exact).
+            let keep: [f64; SMALL] = std::array::from_fn(|j| if j == k { 0.0 } else { 1.0 });
+            let mut pivot_row = [0.0; SMALL];
+            for ((p, &x), &keep) in pivot_row.iter_mut().zip(&rows[k]).zip(&keep) {
+                *p = (x * keep + (1.0 - keep)) * reciprocal;
+            }
+            for (i, row) in rows.iter_mut().enumerate().take(n) {
+                if i == k {
+                    *row = pivot_row;
+                } else {
+                    let multiplier = row[k];
+                    for ((x, &p), &keep) in row.iter_mut().zip(&pivot_row).zip(&keep) {
+                        *x = *x * keep - multiplier * p;
+                    }
                 }
             }
         }
-        // The reciprocals first: independent of each other, their divisions overlap,
-        // where inside the backward pass each would wait on the last.
-        let mut reciprocal = [0.0; SMALL];
-        for (r, j) in reciprocal.iter_mut().zip(0..n) {
-            *r = 1.0 / a[j * n + j];
+        // Column `c` of the inverse is column `source[c]` of the reduced rows.
+        let mut source: [usize; SMALL] = std::array::from_fn(|c| c);
+        for k in (0..n).rev() {
+            source.swap(k, swaps[k]);
         }
-        for j in (0..n).rev() {
-            let d = reciprocal[j];
-            for x in &mut rows[j] {
-                *x *= d;
-            }
-            // A copy, so that the compiler sees that the row does not alias the others.
-            let pivot_row = rows[j];
-            for (i, row) in rows[..j].iter_mut().enumerate() {
-                let u = a[i * n + j];
-                for (x, &p) in row.iter_mut().zip(&pivot_row) {
-                    *x -= u * p;
-                }
-            }
-        }
-        // Rows beyond `n` stayed zero, so every padded entry of the columns is zero.
-        for (k, column) in self.columns.iter_mut().enumerate() {
+        // Rows and columns beyond `n` stayed zero, so the padding of the columns is zero.
+        for (column, &from) in self.columns.iter_mut().zip(&source) {
             for (c, row) in column.iter_mut().zip(&rows) {
-                *c = row[k];
+                *c = row[from];
             }
         }
         self.n = n;
+        true
     }
 
     /// `x = W^-1 b` as a sum of the inverse's columns in two interleaved accumulators,
@@ -209,10 +218,8 @@ mod tests {
     }
 
     fn inverse_of(a: &[f64], n: usize) -> SmallInverse {
-        let (mut factors, mut pivots) = (a.to_vec(), vec![0; n]);
-        assert!(lu::factor(&mut factors, n, &mut pivots));
         let mut inverse = SmallInverse::default();
-        inverse.set(&factors, n, &pivots);
+        assert!(inverse.invert(a, n));
         inverse
     }
 
@@ -226,6 +233,23 @@ mod tests {
             inverse_of(&a, n).solve(&mut x);
             for (x, t) in x.iter().zip(&x_true) {
                 assert!((x - t).abs() < 1e-10, "n {n}: {x} vs {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn undoes_the_row_swaps_on_the_columns() {
+        // A permutation matrix is its own test: its inverse is its transpose, exactly.
+        let n = 5;
+        let image = [3, 0, 4, 1, 2];
+        let mut a = vec![0.0; n * n];
+        for (i, &j) in image.iter().enumerate() {
+            a[i * n + j] = 1.0;
+        }
+        let inverse = inverse_of(&a, n);
+        for (i, &j) in image.iter().enumerate() {
+            for k in 0..n {
+                assert_eq!(inverse.columns[i][k], if k == j { 1.0 } else { 0.0 }, "entry ({k}, {i})");
             }
         }
     }
@@ -252,15 +276,20 @@ mod tests {
     }
 
     #[test]
+    fn reports_singular_matrices() {
+        let mut inverse = SmallInverse::default();
+        assert!(!inverse.invert(&[1.0, 2.0, 2.0, 4.0], 2));
+        assert!(!inverse.invert(&[1.0, f64::NAN, 0.0, 1.0], 2));
+        assert!(!inverse.invert(&[0.0; 9], 3));
+    }
+
+    #[test]
     fn a_reused_inverse_keeps_nothing_of_the_last_matrix() {
         let mut reused = SmallInverse::default();
         for (n, seed) in [(15, 31), (15, 7), (6, 13), (15, 31), (16, 3), (1, 5)] {
             let a = matrix(n, 0.25, seed);
-            let (mut factors, mut pivots) = (a, vec![0; n]);
-            assert!(lu::factor(&mut factors, n, &mut pivots));
-            reused.set(&factors, n, &pivots);
-            let mut fresh = SmallInverse::default();
-            fresh.set(&factors, n, &pivots);
+            assert!(reused.invert(&a, n));
+            let fresh = inverse_of(&a, n);
             let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
             let (mut x_reused, mut x_fresh) = (b.clone(), b);
             reused.solve(&mut x_reused);
@@ -275,19 +304,17 @@ mod tests {
     fn every_vector_width_gives_the_same_bits() {
         let n = 15;
         let a = matrix(n, 2.0, 17);
-        let (mut factors, mut pivots) = (a, vec![0; n]);
-        assert!(lu::factor(&mut factors, n, &mut pivots));
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let columns =
             |inverse: &SmallInverse| inverse.columns.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
         let mut portable = SmallInverse::default();
-        portable.set_portable(&factors, n, &pivots);
+        assert!(portable.invert_portable(&a, n));
         let mut x_portable = b.clone();
         portable.solve_portable(&mut x_portable);
         if std::arch::is_x86_feature_detected!("avx2") {
             let mut avx2 = SmallInverse::default();
-            avx2.set_avx2(&factors, n, &pivots);
+            assert!(avx2.invert_avx2(&a, n));
             assert_eq!(columns(&avx2), columns(&portable));
             let mut x = b.clone();
             avx2.solve_avx2(&mut x);
@@ -295,7 +322,7 @@ mod tests {
         }
         if std::arch::is_x86_feature_detected!("avx512f") {
             let mut avx512 = SmallInverse::default();
-            avx512.set_avx512(&factors, n, &pivots);
+            assert!(avx512.invert_avx512(&a, n));
             assert_eq!(columns(&avx512), columns(&portable));
             let mut x = b.clone();
             avx512.solve_avx512(&mut x);

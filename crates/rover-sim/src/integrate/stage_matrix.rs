@@ -178,13 +178,15 @@ impl StageMatrix {
             }
             w_row[i] = 1.0 - scale * j_row[i];
         }
-        if !lu::factor(&mut self.w, n, &mut self.pivots) {
-            return Err(SimError::SingularMatrix { time, integrator });
-        }
-        if n <= lu::SMALL {
-            self.small.set(&self.w, n, &self.pivots);
+        let regular = if n <= lu::SMALL {
+            self.small.invert(&self.w, n)
         } else {
+            let regular = lu::factor(&mut self.w, n, &mut self.pivots);
             lu::transpose(&self.w, n, &mut self.w_columns);
+            regular
+        };
+        if !regular {
+            return Err(SimError::SingularMatrix { time, integrator });
         }
         self.factored_step = step;
         Ok(())
