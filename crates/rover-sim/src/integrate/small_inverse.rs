@@ -249,7 +249,8 @@ mod tests {
         let inverse = inverse_of(&a, n);
         for (i, &j) in image.iter().enumerate() {
             for k in 0..n {
-                assert_eq!(inverse.columns[i][k], if k == j { 1.0 } else { 0.0 }, "entry ({k}, {i})");
+                let expected: f64 = if k == j { 1.0 } else { 0.0 };
+                assert_eq!(inverse.columns[i][k].to_bits(), expected.to_bits(), "entry ({k}, {i})");
             }
         }
     }
