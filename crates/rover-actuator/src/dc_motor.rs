@@ -85,6 +85,9 @@ impl Default for DcMotorParams {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DcMotor {
     params: DcMotorParams,
+    /// `1 / J` and `1 / L` (0 without inductance): the derivatives multiply by them.
+    per_inertia: f64,
+    per_inductance: f64,
 }
 
 impl DcMotor {
@@ -94,7 +97,8 @@ impl DcMotor {
     /// As [`DcMotorParams::validate`].
     pub fn new(params: DcMotorParams) -> Result<Self, ActuatorError> {
         params.validate()?;
-        Ok(Self { params })
+        let per_inductance = if params.inductance > 0.0 { 1.0 / params.inductance } else { 0.0 };
+        Ok(Self { params, per_inertia: 1.0 / params.inertia, per_inductance })
     }
 
     /// The parameters.
@@ -189,11 +193,11 @@ impl Actuator for DcMotor {
         let p = &self.params;
         let omega = state[0];
         let current = self.current(state, voltage);
-        derivative[0] =
-            (p.torque_constant * current - (p.viscous_friction + p.wheel_friction) * omega - load_torque) / p.inertia;
+        derivative[0] = (p.torque_constant * current - (p.viscous_friction + p.wheel_friction) * omega - load_torque)
+            * self.per_inertia;
         if self.has_inductance() {
             let applied = self.applied_voltage(voltage);
-            derivative[1] = (applied - p.resistance * current - p.back_emf_constant * omega) / p.inductance;
+            derivative[1] = (applied - p.resistance * current - p.back_emf_constant * omega) * self.per_inductance;
         }
     }
 }

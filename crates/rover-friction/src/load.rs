@@ -61,6 +61,10 @@ pub struct WeightDistribution {
     /// deviations from it, and each wheel's axle offset from that mean.
     axle_mean: AxleMean,
     axle_offset_of_wheel: Vec<f64>,
+    /// Each wheel's axle offset over the axles' spread, and `1 / (y_right - y_left)`:
+    /// the rates at which the axle and side shares move with the targets.
+    axle_rate_of_wheel: Vec<f64>,
+    per_track: f64,
     /// Compliant form: the inverse of the wheels' position-moment matrix.
     moments_inverse: [[f64; 3]; 3],
     xs: Vec<f64>,
@@ -120,6 +124,8 @@ impl WeightDistribution {
             side_y: [0.0; 2],
             axle_mean: AxleMean::default(),
             axle_offset_of_wheel: Vec::new(),
+            axle_rate_of_wheel: Vec::new(),
+            per_track: 0.0,
             moments_inverse: [[0.0; 3]; 3],
             xs,
             ys,
@@ -184,6 +190,8 @@ impl WeightDistribution {
         self.left_of_wheel = wheels.iter().map(WheelGeometry::is_left).collect();
         self.axle_mean = AxleMean::of(&axle_x);
         self.axle_offset_of_wheel = axle_of_wheel.map(|a| axle_x[a] - self.axle_mean.mean_x).collect();
+        self.axle_rate_of_wheel = self.axle_offset_of_wheel.iter().map(|o| o / self.axle_mean.spread_x).collect();
+        self.per_track = 1.0 / (self.side_y[1] - self.side_y[0]);
         Ok(())
     }
 
@@ -251,8 +259,9 @@ impl WeightDistribution {
             return LoadStatus::default();
         }
         // Target load-weighted mean positions from the pitch and roll balances.
-        let target_x = -self.cog_height * sum_fx / weight;
-        let target_y = -self.cog_height * sum_fy / weight;
+        let height_per_weight = self.cog_height / weight;
+        let target_x = -height_per_weight * sum_fx;
+        let target_y = -height_per_weight * sum_fy;
         let clamped = match self.model {
             LoadModel::Product => self.product(target_x, target_y, loads),
             LoadModel::Compliant => {
@@ -271,14 +280,13 @@ impl WeightDistribution {
     /// Shares of the product form, equations (4) and (5); true if a factor had to be clamped.
     fn product(&self, target_x: f64, target_y: f64, shares: &mut [f64]) -> bool {
         // The layout's constants are precomputed (`AxleMean`, the wheels' axle offsets).
-        let AxleMean { inverse_count, mean_x, spread_x } = self.axle_mean;
-        let [y_left, y_right] = self.side_y;
-        let k_right = (target_y - y_left) / (y_right - y_left);
+        let AxleMean { inverse_count, mean_x, .. } = self.axle_mean;
+        let k_right = (target_y - self.side_y[0]) * self.per_track;
         let mut clamped = !(0.0..=1.0).contains(&k_right);
         let offset_x = target_x - mean_x;
-        for ((share, &offset), &left) in shares.iter_mut().zip(&self.axle_offset_of_wheel).zip(&self.left_of_wheel) {
+        for ((share, &rate), &left) in shares.iter_mut().zip(&self.axle_rate_of_wheel).zip(&self.left_of_wheel) {
             // Linear shares that sum to one and put the load-weighted mean at the target.
-            let k_axle = inverse_count + offset * offset_x / spread_x;
+            let k_axle = inverse_count + rate * offset_x;
             clamped |= !(0.0..=1.0).contains(&k_axle);
             let k_side = if left { 1.0 - k_right } else { k_right };
             *share = k_axle.clamp(0.0, 1.0) * k_side.clamp(0.0, 1.0);

@@ -77,8 +77,10 @@ impl Slip {
     #[must_use]
     pub fn compute(u_wc: f64, v_wc: f64, u_tan: f64, low_speed: &LowSpeed) -> Self {
         let den = u_wc.abs().max(u_tan.abs()).max(low_speed.velocity_floor);
-        let x = (u_tan - u_wc) / den;
-        let y = v_wc / den;
+        // One division for both slips.
+        let per_speed = 1.0 / den;
+        let x = (u_tan - u_wc) * per_speed;
+        let y = v_wc * per_speed;
         Self { x, y, resultant: magnitude(x, y) }
     }
 }

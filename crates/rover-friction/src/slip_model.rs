@@ -477,7 +477,8 @@ impl SlipFriction {
             if det.is_nan() || det.abs() <= 1e-12 {
                 return None;
             }
-            let step = [(r[0] * j[1][1] - r[1] * j[0][1]) / det, (r[1] * j[0][0] - r[0] * j[1][0]) / det];
+            let per_det = 1.0 / det;
+            let step = [(r[0] * j[1][1] - r[1] * j[0][1]) * per_det, (r[1] * j[0][0] - r[0] * j[1][0]) * per_det];
             t = [t[0] - step[0], t[1] - step[1]];
             if step[0].abs().max(step[1].abs()) <= 1e-15 * (1.0 + t[0].abs().max(t[1].abs())) {
                 converged = true;
@@ -565,7 +566,9 @@ impl Friction for SlipFriction {
             force_y += contact.force_y;
             let trail = self.trail(k, contact);
             // The trail lies behind the patch centre relative to the direction of travel.
-            let travel = contact.u_wc / contact.u_wc.abs().max(floor);
+            // u_wc / max(|u_wc|, floor): the sign of travel, without a division above the floor.
+            let travel =
+                if contact.u_wc.abs() >= floor { 1.0_f64.copysign(contact.u_wc) } else { contact.u_wc / floor };
             contact.aligning_moment = -travel * trail * contact.force_y;
             contact.load_torque = geometry.radius * contact.force_x;
             // Equations (17), (18), (19).
