@@ -122,8 +122,20 @@ impl SmallInverse {
         for (row, values) in rows.iter_mut().zip(a[..n * n].chunks_exact(n)) {
             row[..n].copy_from_slice(values);
         }
+        // A NaN or infinity would be skipped over by the unit-column test below.
+        if !a[..n * n].iter().all(|v| v.is_finite()) {
+            return false;
+        }
         let mut swaps = [0; SMALL];
         for k in 0..n {
+            swaps[k] = k;
+            // A column that is still the unit vector e_k (a state nothing depends on, such
+            // as a position or an energy integral) would pivot on 1 with zero multipliers:
+            // the step would change nothing, so it is skipped.
+            let unit = |i: usize| if i == k { 1.0_f64 } else { 0.0 };
+            if rows.iter().take(n).enumerate().all(|(i, row)| row[k].to_bits() == unit(i).to_bits()) {
+                continue;
+            }
             let (mut best, mut best_abs) = (k, rows[k][k].abs());
             for (i, row) in rows.iter().enumerate().take(n).skip(k + 1) {
                 if row[k].abs() > best_abs {
@@ -273,6 +285,30 @@ mod tests {
         let size = by_lu.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (i, d) in by_inverse.iter().zip(&by_lu) {
             assert!((i - d).abs() <= 1e-13 * size, "{i} vs {d}");
+        }
+    }
+
+    #[test]
+    fn skips_unit_columns_exactly() {
+        // The rover's x, y and energy columns of W are unit vectors; their elimination
+        // steps are skipped. The solve must still match the LU solve.
+        let n = 15;
+        let mut w = matrix(n, 3.0, 53);
+        for k in [0, 1, 6] {
+            for i in 0..n {
+                w[i * n + k] = if i == k { 1.0 } else { 0.0 };
+            }
+        }
+        let (mut factors, mut pivots) = (w.clone(), vec![0; n]);
+        assert!(lu::factor(&mut factors, n, &mut pivots));
+        let b: Vec<f64> = (0..n).map(|i| 1.0 + (i as f64 * 1.3).sin()).collect();
+        let mut by_lu = b.clone();
+        lu::solve(&factors, n, &pivots, &mut by_lu);
+        let mut by_inverse = b;
+        inverse_of(&w, n).solve(&mut by_inverse);
+        let size = by_lu.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (i, d) in by_inverse.iter().zip(&by_lu) {
+            assert!((i - d).abs() <= 1e-12 * size, "{i} vs {d}");
         }
     }
 
