@@ -465,6 +465,7 @@ impl SlipFriction {
         let [a, b, c, d] = sums;
         let mut t = [0.0_f64; 2];
         let mut converged = false;
+        let mut last_step = f64::INFINITY;
         for _ in 0..20 {
             // H(t) = t + h (A + B t_x + C t_y + D t_x t_y) = 0.
             let r: [f64; 2] =
@@ -480,10 +481,18 @@ impl SlipFriction {
             let per_det = 1.0 / det;
             let step = [(r[0] * j[1][1] - r[1] * j[0][1]) * per_det, (r[1] * j[0][0] - r[0] * j[1][0]) * per_det];
             t = [t[0] - step[0], t[1] - step[1]];
-            if step[0].abs().max(step[1].abs()) <= 1e-15 * (1.0 + t[0].abs().max(t[1].abs())) {
+            // Converged when the step, or the error left after it, is below 1e-15 of t.
+            // Newton converges quadratically here (steps of about 1e-2, 3e-5, 5e-10 on
+            // the serpentines), so once the steps are small the error left is about
+            // step^3 / last_step^2: that saves the last pass, which only confirmed.
+            let (size, scale) = (step[0].abs().max(step[1].abs()), 1.0 + t[0].abs().max(t[1].abs()));
+            let asymptotic = size <= 1e-6 * scale && last_step.is_finite();
+            let left = if asymptotic { size * (size / last_step) * (size / last_step) } else { size };
+            if size <= 1e-15 * scale || left <= 1e-15 * scale {
                 converged = true;
                 break;
             }
+            last_step = size;
         }
         if !converged {
             return None;
