@@ -58,8 +58,13 @@ pub(crate) fn atan_of_non_negative<T: Real>(a: T) -> T {
     let extra = offset * k(MORE_BITS / FRAC_PI_2);
     let t = numerator / denominator;
     let z = t * t;
-    let p = ((k(P[0]) * z + k(P[1])) * z + k(P[2])) * z + k(P[3]);
-    let q = (((z + k(Q[0])) * z + k(Q[1])) * z + k(Q[2])) * z + k(Q[3]);
+    // Estrin's scheme (pairs of terms combined with z^2) rather than Horner's: the same
+    // polynomials with five dependent operations in a row instead of seven, which the
+    // slip model's short batches wait on. (The sine keeps Horner's: split the same way,
+    // it needed more registers and ran 10 % slower in long batches.)
+    let z2 = z * z;
+    let p = (k(P[0]) * z + k(P[1])) * z2 + (k(P[2]) * z + k(P[3]));
+    let q = ((z + k(Q[0])) * z + k(Q[1])) * z2 + (k(Q[2]) * z + k(Q[3]));
     offset + (t * (z * p / q) + t + extra)
 }
 

@@ -215,6 +215,15 @@ pub(crate) fn map<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
 #[allow(unsafe_code)]
 pub(crate) fn map_on<K: LaneKernel>(path: Path, kernel: &K, xs: &[f64], out: &mut [f64]) {
     match path {
+        // A batch of a few values (the slip model's wheels) runs fastest in 256-bit
+        // vectors even where AVX-512 is there: Zen 4 executes 512-bit operations in two
+        // halves, which lengthens the kernel's long chain of dependent operations.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx512 if xs.len().min(out.len()) <= x86::SHORT && std::arch::is_x86_feature_detected!("avx2") => {
+            // SAFETY: `avx2_short` is compiled with AVX2 enabled, which this CPU has: it
+            // was detected at run time just above. Its body is safe code.
+            unsafe { x86::avx2_short(kernel, xs, out) }
+        }
         #[cfg(target_arch = "x86_64")]
         Path::Avx512 if std::arch::is_x86_feature_detected!("avx512f") => {
             // SAFETY: `avx512` is compiled with AVX-512F enabled, which this CPU has: it
@@ -294,21 +303,21 @@ mod x86 {
 
     #[target_feature(enable = "avx512f")]
     pub(super) fn avx512<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
-        // A batch of a few values (the slip model's wheels) fits one vector: a pack of
-        // 32 would evaluate 28 lanes of padding.
-        if xs.len().min(out.len()) <= SHORT {
-            packs_out_of_line::<SHORT>(xs, out, |x| avx512_short_pack(kernel, x));
-        } else {
-            packs_out_of_line::<32>(xs, out, |x| avx512_pack(kernel, x));
-        }
+        packs_out_of_line::<32>(xs, out, |x| avx512_pack(kernel, x));
     }
 
-    /// Lanes of one AVX-512 vector.
-    const SHORT: usize = 8;
+    /// The longest batch taken by [`avx2_short`] on a CPU with AVX-512: two packs of one
+    /// 256-bit vector each (a pack of 32 would evaluate mostly padding).
+    pub(super) const SHORT: usize = 8;
 
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx2")]
+    pub(super) fn avx2_short<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
+        packs_out_of_line::<4>(xs, out, |x| avx2_short_pack(kernel, x));
+    }
+
+    #[target_feature(enable = "avx2")]
     #[inline(never)]
-    fn avx512_short_pack<K: LaneKernel>(kernel: &K, x: &[f64; SHORT]) -> [f64; SHORT] {
+    fn avx2_short_pack<K: LaneKernel>(kernel: &K, x: &[f64; 4]) -> [f64; 4] {
         kernel.eval(Pack(*x)).0
     }
 
@@ -379,6 +388,29 @@ mod tests {
     }
 
     #[test]
+    fn every_path_gives_the_bits_of_the_scalar_kernel_in_short_batches() {
+        // The slip model asks for a few values at a time, which AVX-512 CPUs evaluate in
+        // 256-bit vectors: the same bits, whatever the batch length.
+        let slips = slips();
+        for (m, model) in models().iter().enumerate() {
+            for &path in &Path::available() {
+                for len in 1..=9 {
+                    for chunk in slips.chunks(len).step_by(7) {
+                        let mut out = vec![f64::NAN; chunk.len()];
+                        let scalar = model(path, chunk, &mut out);
+                        for ((&x, &batch), &one) in chunk.iter().zip(&out).zip(&scalar) {
+                            assert!(
+                                same(batch, one),
+                                "model {m}, {path:?}, length {len} at {x:e}: {batch:e} vs {one:e}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn every_path_fills_the_common_length_of_any_buffers() {
         // Lengths around the pack sizes, and input and output of different lengths: the
         // padded last pack must land where the scalar loop would put it, and nothing past
@@ -386,7 +418,7 @@ mod tests {
         let slips: Vec<f64> = (0..100).map(|k| f64::from(k) * 0.013 - 0.6).collect();
         for &path in &Path::available() {
             for model in &models() {
-                for n in [0, 1, 7, 8, 9, 31, 32, 33, 63, 64, 65, 100] {
+                for n in [0, 1, 2, 3, 4, 5, 7, 8, 9, 31, 32, 33, 63, 64, 65, 100] {
                     for extra in [0, 1, 40] {
                         // Output shorter than the input, then longer.
                         let mut out = vec![7.0; n];
