@@ -163,6 +163,8 @@ struct TyreFacts {
     /// `[slope_at_zero, peak]` for the caster trail, when the tyre declares them the same
     /// under every condition ([`TyreModel::slope_and_peak_are_constant`]).
     constant_shape: Option<[f64; 2]>,
+    /// Whether the tyre reads the wheel's ground speed ([`TyreModel::depends_on_speed`]).
+    reads_speed: bool,
 }
 
 impl TyreFacts {
@@ -177,7 +179,7 @@ impl TyreFacts {
         let reference = TyreConditions::REFERENCE;
         let constant_shape =
             tyre.slope_and_peak_are_constant().then(|| [tyre.slope_at_zero(&reference), tyre.peak(&reference)]);
-        Self { coefficients, constant_shape }
+        Self { coefficients, constant_shape, reads_speed: tyre.depends_on_speed() }
     }
 }
 
@@ -296,9 +298,12 @@ impl SlipFriction {
         let n = contacts.len();
         let mut slips = [0.0; MAX_SHARED_WHEELS];
         let mut conditions = [TyreConditions::REFERENCE; MAX_SHARED_WHEELS];
+        let reads_speed = self.facts[0].reads_speed;
         for ((slip, condition), contact) in slips.iter_mut().zip(&mut conditions).zip(contacts.iter()) {
             *slip = magnitude(contact.slip_x, contact.slip_y);
-            *condition = TyreConditions { load: share, speed: magnitude(contact.u_wc, contact.v_wc) };
+            // The tyre does not read the load, and the speed only if it says so.
+            let speed = if reads_speed { magnitude(contact.u_wc, contact.v_wc) } else { 0.0 };
+            *condition = TyreConditions { load: share, speed };
         }
         let mut per_slip = [0.0; MAX_SHARED_WHEELS];
         self.wheels[0].tyre.mu_over_slip_batch(&slips[..n], &conditions[..n], &mut per_slip[..n]);

@@ -304,6 +304,24 @@ proptest! {
     }
 
     #[test]
+    fn a_model_declared_speed_free_ignores_the_speed(
+        spec in any_model(), s in slip(), sy in slip(), c in conditions(), other_speed in 0.0..50.0f64,
+    ) {
+        // The slip model skips each wheel's ground speed for such a tyre: exact only if the
+        // speed enters neither the curve, nor its slope at zero, nor the combined rule.
+        let tyre = build(&spec);
+        prop_assume!(!tyre.depends_on_speed());
+        let moved = TyreConditions { speed: other_speed, ..c };
+        prop_assert!(tyre.mu(s, &c).to_bits() == tyre.mu(s, &moved).to_bits(), "{spec:?} at {s}");
+        prop_assert!(tyre.mu_over_slip(s, &c).to_bits() == tyre.mu_over_slip(s, &moved).to_bits(), "{spec:?}");
+        prop_assert!(tyre.slope_at_zero(&c).to_bits() == tyre.slope_at_zero(&moved).to_bits(), "{spec:?}");
+        if let Some(combined) = tyre.as_combined() {
+            let bits = |mu: [f64; 2]| mu.map(f64::to_bits);
+            prop_assert!(bits(combined.mu_combined(s, sy, &c)) == bits(combined.mu_combined(s, sy, &moved)), "{spec:?}");
+        }
+    }
+
+    #[test]
     fn a_model_declaring_constant_slope_and_peak_ignores_the_conditions(
         spec in any_model(), c in conditions(), other in conditions(),
     ) {

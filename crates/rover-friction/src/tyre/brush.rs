@@ -81,6 +81,11 @@ impl Brush {
 }
 
 impl TyreModel for Brush {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "brush"
     }

@@ -56,6 +56,11 @@ impl Coulomb {
 }
 
 impl TyreModel for Coulomb {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "coulomb"
     }

@@ -91,6 +91,11 @@ impl Dugoff {
 }
 
 impl TyreModel for Dugoff {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "dugoff"
     }

@@ -87,6 +87,11 @@ impl Kiencke {
 }
 
 impl TyreModel for Kiencke {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "kiencke"
     }

@@ -53,6 +53,11 @@ impl LinearSaturated {
 }
 
 impl TyreModel for LinearSaturated {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "linear"
     }

@@ -129,6 +129,11 @@ impl MagicFormula {
 }
 
 impl TyreModel for MagicFormula {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "magic-formula"
     }

@@ -142,6 +142,15 @@ pub trait TyreModel: Send + Sync + Debug {
         true
     }
 
+    /// Whether `mu`, the slope at zero (and [`CombinedTyre::mu_combined`]) depend on
+    /// [`TyreConditions::speed`]. The slip model computes each wheel's speed over the
+    /// ground, a square root, only for a tyre that reads it. The default, `true`, is
+    /// always correct; a model returns `false` only when the speed never enters its
+    /// formulas (a property test checks this for every model here).
+    fn depends_on_speed(&self) -> bool {
+        true
+    }
+
     /// Whether [`TyreModel::slope_at_zero`] and [`TyreModel::peak`] return the same value,
     /// bit for bit, under every [`TyreConditions`] (load and speed). The slip model then
     /// asks for them once, when it is built, for the caster trail, instead of at every

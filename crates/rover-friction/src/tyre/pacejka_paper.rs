@@ -114,6 +114,11 @@ impl LaneKernel for PaperPacejka {
 }
 
 impl TyreModel for PaperPacejka {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "pacejka-paper"
     }

@@ -90,6 +90,11 @@ impl TmEasy {
 }
 
 impl TyreModel for TmEasy {
+    /// The speed never enters the formulas.
+    fn depends_on_speed(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &'static str {
         "tmeasy"
     }
