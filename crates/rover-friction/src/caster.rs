@@ -67,12 +67,15 @@ impl CasterOffset {
                 if load <= 0.0 || peak <= 0.0 {
                     return 0.0;
                 }
-                let half_length = (radius * load / vertical_stiffness).sqrt();
+                // The division by constants first, off the chain that waits on the load.
+                let half_length = ((radius / vertical_stiffness) * load).sqrt();
                 let x = (slip_y.abs() * slope / (3.0 * peak)).abs();
                 if x >= 1.0 {
                     return 0.0;
                 }
-                half_length / 3.0 * (1.0 - 3.0 * x + 3.0 * x * x - x * x * x) / (1.0 - x + x * x / 3.0)
+                // (a_c / 3) (1 - x)^3 / (1 - x + x^2 / 3), with one division.
+                let rest = 1.0 - x;
+                half_length * (rest * rest * rest) / (3.0 - 3.0 * x + x * x)
             }
         }
     }
