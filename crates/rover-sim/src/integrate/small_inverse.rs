@@ -14,6 +14,25 @@
 
 use super::lu::SMALL;
 
+/// `fn $name(args) -> ret`: `SmallInverse::$portable(args)` compiled with the target
+/// feature `$feature` enabled, for a caller that has checked at run time that the CPU
+/// has it.
+macro_rules! compiled_with {
+    ($feature:literal, $name:ident = $portable:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        fn $name($($arg: $ty),*) -> $ret {
+            #[target_feature(enable = $feature)]
+            fn kernel($($arg: $ty),*) -> $ret {
+                SmallInverse::$portable($($arg),*)
+            }
+            // SAFETY: the caller checked at run time that the CPU has the one feature the
+            // kernel is compiled for.
+            unsafe { kernel($($arg),*) }
+        }
+    };
+}
+
 /// `W^-1` of a system of at most [`SMALL`] unknowns, by columns, padded with zeros.
 #[derive(Debug, Clone)]
 pub(crate) struct SmallInverse {
@@ -37,10 +56,10 @@ impl SmallInverse {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
-                return self.invert_avx512(a, n);
+                return Self::invert_avx512(self, a, n);
             }
             if std::arch::is_x86_feature_detected!("avx2") {
-                return self.invert_avx2(a, n);
+                return Self::invert_avx2(self, a, n);
             }
         }
         self.invert_portable(a, n)
@@ -51,62 +70,19 @@ impl SmallInverse {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
-                return self.solve_avx512(b);
+                return Self::solve_avx512(self, b);
             }
             if std::arch::is_x86_feature_detected!("avx2") {
-                return self.solve_avx2(b);
+                return Self::solve_avx2(self, b);
             }
         }
         self.solve_portable(b);
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[allow(unsafe_code)]
-    fn invert_avx512(&mut self, a: &[f64], n: usize) -> bool {
-        #[target_feature(enable = "avx512f")]
-        fn kernel(inverse: &mut SmallInverse, a: &[f64], n: usize) -> bool {
-            inverse.invert_portable(a, n)
-        }
-        // SAFETY: the caller checked at run time that the CPU has AVX-512F, the only
-        // feature the kernel is compiled for.
-        unsafe { kernel(self, a, n) }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[allow(unsafe_code)]
-    fn invert_avx2(&mut self, a: &[f64], n: usize) -> bool {
-        #[target_feature(enable = "avx2")]
-        fn kernel(inverse: &mut SmallInverse, a: &[f64], n: usize) -> bool {
-            inverse.invert_portable(a, n)
-        }
-        // SAFETY: the caller checked at run time that the CPU has AVX2, the only feature
-        // the kernel is compiled for.
-        unsafe { kernel(self, a, n) }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[allow(unsafe_code)]
-    fn solve_avx512(&self, b: &mut [f64]) {
-        #[target_feature(enable = "avx512f")]
-        fn kernel(inverse: &SmallInverse, b: &mut [f64]) {
-            inverse.solve_portable(b);
-        }
-        // SAFETY: the caller checked at run time that the CPU has AVX-512F, the only
-        // feature the kernel is compiled for.
-        unsafe { kernel(self, b) }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[allow(unsafe_code)]
-    fn solve_avx2(&self, b: &mut [f64]) {
-        #[target_feature(enable = "avx2")]
-        fn kernel(inverse: &SmallInverse, b: &mut [f64]) {
-            inverse.solve_portable(b);
-        }
-        // SAFETY: the caller checked at run time that the CPU has AVX2, the only feature
-        // the kernel is compiled for.
-        unsafe { kernel(self, b) }
-    }
+    compiled_with!("avx512f", invert_avx512 = invert_portable(this: &mut SmallInverse, a: &[f64], n: usize) -> bool);
+    compiled_with!("avx2", invert_avx2 = invert_portable(this: &mut SmallInverse, a: &[f64], n: usize) -> bool);
+    compiled_with!("avx512f", solve_avx512 = solve_portable(this: &SmallInverse, b: &mut [f64]) -> ());
+    compiled_with!("avx2", solve_avx2 = solve_portable(this: &SmallInverse, b: &mut [f64]) -> ());
 
     /// Gauss-Jordan in place on rows padded to `SMALL` lanes, a whole row per operation:
     /// at column `k`, the row with the largest entry there is swapped into row `k`, the
@@ -235,6 +211,21 @@ mod tests {
         inverse
     }
 
+    /// The solve of `w x = b` by the inverse is the LU solve's to within `tolerance` of
+    /// the largest unknown.
+    fn assert_solves_as_lu(w: &[f64], n: usize, b: &[f64], tolerance: f64) {
+        let (mut factors, mut pivots) = (w.to_vec(), vec![0; n]);
+        assert!(lu::factor(&mut factors, n, &mut pivots));
+        let mut by_lu = b.to_vec();
+        lu::solve(&factors, n, &pivots, &mut by_lu);
+        let mut by_inverse = b.to_vec();
+        inverse_of(w, n).solve(&mut by_inverse);
+        let size = by_lu.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (i, d) in by_inverse.iter().zip(&by_lu) {
+            assert!((i - d).abs() <= tolerance * size, "{i} vs {d}");
+        }
+    }
+
     #[test]
     fn solves_systems_of_every_size_that_need_pivoting() {
         // Zeros on the diagonal force a row swap on every column.
@@ -275,17 +266,8 @@ mod tests {
         let scale = 3e-3;
         let w: Vec<f64> =
             j.iter().enumerate().map(|(k, &v)| if k % (n + 1) == 0 { 1.0 } else { 0.0 } - scale * v).collect();
-        let (mut factors, mut pivots) = (w.clone(), vec![0; n]);
-        assert!(lu::factor(&mut factors, n, &mut pivots));
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos() * 10f64.powi(i as i32 % 4 - 2)).collect();
-        let mut by_lu = b.clone();
-        lu::solve(&factors, n, &pivots, &mut by_lu);
-        let mut by_inverse = b;
-        inverse_of(&w, n).solve(&mut by_inverse);
-        let size = by_lu.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (i, d) in by_inverse.iter().zip(&by_lu) {
-            assert!((i - d).abs() <= 1e-13 * size, "{i} vs {d}");
-        }
+        assert_solves_as_lu(&w, n, &b, 1e-13);
     }
 
     #[test]
@@ -299,17 +281,8 @@ mod tests {
                 w[i * n + k] = if i == k { 1.0 } else { 0.0 };
             }
         }
-        let (mut factors, mut pivots) = (w.clone(), vec![0; n]);
-        assert!(lu::factor(&mut factors, n, &mut pivots));
         let b: Vec<f64> = (0..n).map(|i| 1.0 + (i as f64 * 1.3).sin()).collect();
-        let mut by_lu = b.clone();
-        lu::solve(&factors, n, &pivots, &mut by_lu);
-        let mut by_inverse = b;
-        inverse_of(&w, n).solve(&mut by_inverse);
-        let size = by_lu.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (i, d) in by_inverse.iter().zip(&by_lu) {
-            assert!((i - d).abs() <= 1e-12 * size, "{i} vs {d}");
-        }
+        assert_solves_as_lu(&w, n, &b, 1e-12);
     }
 
     #[test]
@@ -351,18 +324,18 @@ mod tests {
         portable.solve_portable(&mut x_portable);
         if std::arch::is_x86_feature_detected!("avx2") {
             let mut avx2 = SmallInverse::default();
-            assert!(avx2.invert_avx2(&a, n));
+            assert!(SmallInverse::invert_avx2(&mut avx2, &a, n));
             assert_eq!(columns(&avx2), columns(&portable));
             let mut x = b.clone();
-            avx2.solve_avx2(&mut x);
+            SmallInverse::solve_avx2(&avx2, &mut x);
             assert_eq!(bits(&x), bits(&x_portable));
         }
         if std::arch::is_x86_feature_detected!("avx512f") {
             let mut avx512 = SmallInverse::default();
-            assert!(avx512.invert_avx512(&a, n));
+            assert!(SmallInverse::invert_avx512(&mut avx512, &a, n));
             assert_eq!(columns(&avx512), columns(&portable));
             let mut x = b.clone();
-            avx512.solve_avx512(&mut x);
+            SmallInverse::solve_avx512(&avx512, &mut x);
             assert_eq!(bits(&x), bits(&x_portable));
         }
     }
