@@ -513,7 +513,7 @@ impl OdeSystem for Rover {
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
         if self.last.matches(x) {
-            dx.copy_from_slice(&self.last.derivative);
+            copy_short(dx, &self.last.derivative);
             return Ok(());
         }
         // Until this evaluation succeeds, `contact` no longer describes the stored state.
@@ -563,10 +563,27 @@ impl OdeSystem for Rover {
             let load = self.contact.wheels[k].load_torque;
             wheel.motor.derivatives(&x[start..end], self.voltages[k], load, &mut dx[start..end]);
         }
-        self.last.state.copy_from_slice(x);
-        self.last.derivative.copy_from_slice(dx);
+        copy_short(&mut self.last.state, x);
+        copy_short(&mut self.last.derivative, dx);
         self.last.valid = true;
         Ok(())
+    }
+}
+
+/// `dst.copy_from_slice(src)` for a state-sized vector, in fixed blocks of four that the
+/// compiler copies inline: `copy_from_slice` of a run-time length is a call into the C
+/// library, whose overhead for 15 values was 7 % of the torque model's integration.
+#[inline]
+fn copy_short(dst: &mut [f64], src: &[f64]) {
+    assert_eq!(dst.len(), src.len(), "copy_short: lengths differ");
+    let (mut to, mut from) = (dst.chunks_exact_mut(4), src.chunks_exact(4));
+    for (t, f) in (&mut to).zip(&mut from) {
+        let f: &[f64; 4] = f.try_into().expect("chunks of 4");
+        let t: &mut [f64; 4] = t.try_into().expect("chunks of 4");
+        *t = *f;
+    }
+    for (t, f) in to.into_remainder().iter_mut().zip(from.remainder()) {
+        *t = *f;
     }
 }
 
