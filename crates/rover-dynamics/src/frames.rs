@@ -118,6 +118,10 @@ pub fn euler_transform(eta: &Vector6<f64>) -> Result<Matrix6<f64>, DynamicsError
 #[must_use]
 pub fn wrap_angle(angle: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    // Most angles need no wrapping; `rem_euclid` is a call into the C library (fmod).
+    if (-PI..PI).contains(&angle) {
+        return angle;
+    }
     let wrapped = (angle + PI).rem_euclid(TAU) - PI;
     if wrapped >= PI { wrapped - TAU } else { wrapped }
 }
