@@ -58,11 +58,11 @@ pub struct WeightDistribution {
     left_of_wheel: Vec<bool>,
     side_y: [f64; 2],
     /// Product form, fixed by the layout: the axles' mean x and the sum of their squared
-    /// deviations from it, and each wheel's axle offset from that mean.
+    /// deviations from it.
     axle_mean: AxleMean,
-    axle_offset_of_wheel: Vec<f64>,
-    /// Each wheel's axle offset over the axles' spread, and `1 / (y_right - y_left)`:
-    /// the rates at which the axle and side shares move with the targets.
+    /// Each wheel's axle offset from the mean over the axles' spread, and
+    /// `1 / (y_right - y_left)`: the rates at which the axle and side shares move with the
+    /// targets.
     axle_rate_of_wheel: Vec<f64>,
     per_track: f64,
     /// Compliant form: the inverse of the wheels' position-moment matrix.
@@ -123,7 +123,6 @@ impl WeightDistribution {
             left_of_wheel: Vec::new(),
             side_y: [0.0; 2],
             axle_mean: AxleMean::default(),
-            axle_offset_of_wheel: Vec::new(),
             axle_rate_of_wheel: Vec::new(),
             per_track: 0.0,
             moments_inverse: [[0.0; 3]; 3],
@@ -189,8 +188,8 @@ impl WeightDistribution {
         let axle_of_wheel = wheels.iter().map(|w| axle_x.iter().position(|&x| (x - w.x).abs() < TOL).unwrap_or(0));
         self.left_of_wheel = wheels.iter().map(WheelGeometry::is_left).collect();
         self.axle_mean = AxleMean::of(&axle_x);
-        self.axle_offset_of_wheel = axle_of_wheel.map(|a| axle_x[a] - self.axle_mean.mean_x).collect();
-        self.axle_rate_of_wheel = self.axle_offset_of_wheel.iter().map(|o| o / self.axle_mean.spread_x).collect();
+        let AxleMean { mean_x, spread_x, .. } = self.axle_mean;
+        self.axle_rate_of_wheel = axle_of_wheel.map(|a| (axle_x[a] - mean_x) / spread_x).collect();
         self.per_track = 1.0 / (self.side_y[1] - self.side_y[0]);
         Ok(())
     }
@@ -222,15 +221,14 @@ impl WeightDistribution {
     fn share_polynomials(&self) -> Vec<[f64; 4]> {
         match self.model {
             LoadModel::Product => {
-                let AxleMean { inverse_count, mean_x, spread_x } = self.axle_mean;
+                let AxleMean { inverse_count, mean_x, .. } = self.axle_mean;
                 let [y_left, y_right] = self.side_y;
                 // k_right = r0 + r1 t_y; k_axle = p + q t_x.
-                let (r0, r1) = (-y_left / (y_right - y_left), 1.0 / (y_right - y_left));
-                self.axle_offset_of_wheel
+                let (r0, r1) = (-y_left / (y_right - y_left), self.per_track);
+                self.axle_rate_of_wheel
                     .iter()
                     .zip(&self.left_of_wheel)
-                    .map(|(&offset, &left)| {
-                        let q = offset / spread_x;
+                    .map(|(&q, &left)| {
                         let p = inverse_count - q * mean_x;
                         let (s, u) = if left { (1.0 - r0, -r1) } else { (r0, r1) };
                         [p * s, q * s, p * u, q * u]
@@ -279,7 +277,7 @@ impl WeightDistribution {
 
     /// Shares of the product form, equations (4) and (5); true if a factor had to be clamped.
     fn product(&self, target_x: f64, target_y: f64, shares: &mut [f64]) -> bool {
-        // The layout's constants are precomputed (`AxleMean`, the wheels' axle offsets).
+        // The layout's constants are precomputed (`AxleMean`, the wheels' axle rates).
         let AxleMean { inverse_count, mean_x, .. } = self.axle_mean;
         let k_right = (target_y - self.side_y[0]) * self.per_track;
         let mut clamped = !(0.0..=1.0).contains(&k_right);
