@@ -87,6 +87,9 @@ impl Default for MagicFormulaParams {
 pub struct MagicFormula {
     params: MagicFormulaParams,
     peak: f64,
+    /// `d mu / d S` at zero slip, a constant of the curve: asked at every evaluation of the
+    /// slip model's batch, and two arctangents and a cosine to compute.
+    slope_at_zero: f64,
 }
 
 impl MagicFormula {
@@ -106,7 +109,9 @@ impl MagicFormula {
         check("s_h", params.s_h, "finite", |_| true)?;
         check("s_v", params.s_v, "finite", |_| true)?;
         let peak = params.d * (params.c * phase_limit).min(FRAC_PI_2).sin() + params.s_v.abs();
-        Ok(Self { params, peak })
+        let mut model = Self { params, peak, slope_at_zero: 0.0 };
+        model.slope_at_zero = model.derivative(0.0, &TyreConditions::REFERENCE);
+        Ok(model)
     }
 
     /// The preset for `surface`.
@@ -160,8 +165,8 @@ impl TyreModel for MagicFormula {
         self.peak
     }
 
-    fn slope_at_zero(&self, conditions: &TyreConditions) -> f64 {
-        self.derivative(0.0, conditions)
+    fn slope_at_zero(&self, _conditions: &TyreConditions) -> f64 {
+        self.slope_at_zero
     }
 
     fn derivative(&self, slip: f64, _conditions: &TyreConditions) -> f64 {
@@ -182,9 +187,7 @@ impl TyreModel for MagicFormula {
     /// The coefficients in one vectorised batch (neither `mu` nor the slope at zero reads
     /// the conditions), then divided by the slips.
     fn mu_over_slip_batch(&self, slips: &[f64], _conditions: &[TyreConditions], out: &mut [f64]) {
-        let n = slips.len().min(out.len());
-        simd::map(self, &slips[..n], &mut out[..n]);
-        super::per_slip_from_mu(&slips[..n], self.slope_at_zero(&TyreConditions::REFERENCE), &mut out[..n]);
+        super::vectorised_mu_over_slip(self, self.slope_at_zero(&TyreConditions::REFERENCE), slips, out);
     }
 
     fn parameters(&self) -> Vec<(&'static str, f64)> {

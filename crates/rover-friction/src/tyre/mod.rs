@@ -67,10 +67,14 @@ impl TyreConditions {
 /// quotient of two tiny numbers.
 const ZERO_SLIP: f64 = 1e-9;
 
-/// `out[i] = mu_i / slips[i]` for the coefficients `mu_i` already in `out`, with the rule
-/// of [`TyreModel::mu_over_slip`] at tiny slips: for models whose `mu` and slope at zero
-/// read no conditions, so that `mu_batch` can fill `out` first.
-fn per_slip_from_mu(slips: &[f64], slope_at_zero: f64, out: &mut [f64]) {
+/// [`TyreModel::mu_over_slip_batch`] of a vectorised curve whose `mu` and slope at zero
+/// (`slope_at_zero`) read no conditions: the coefficients in one batch
+/// ([`simd::map`]), then divided by the slips with the rule of
+/// [`TyreModel::mu_over_slip`] at tiny slips.
+fn vectorised_mu_over_slip<K: simd::LaneKernel>(kernel: &K, slope_at_zero: f64, slips: &[f64], out: &mut [f64]) {
+    let n = slips.len().min(out.len());
+    let (slips, out) = (&slips[..n], &mut out[..n]);
+    simd::map(kernel, slips, out);
     for (value, &slip) in out.iter_mut().zip(slips) {
         *value = if slip.abs() < ZERO_SLIP { slope_at_zero } else { *value / slip };
     }

@@ -151,9 +151,7 @@ impl TyreModel for PaperPacejka {
     /// The coefficients in one vectorised batch (neither `mu` nor the slope at zero reads
     /// the conditions), then divided by the slips.
     fn mu_over_slip_batch(&self, slips: &[f64], _conditions: &[TyreConditions], out: &mut [f64]) {
-        let n = slips.len().min(out.len());
-        simd::map(self, &slips[..n], &mut out[..n]);
-        super::per_slip_from_mu(&slips[..n], self.slope_at_zero(&TyreConditions::REFERENCE), &mut out[..n]);
+        super::vectorised_mu_over_slip(self, self.slope_at_zero(&TyreConditions::REFERENCE), slips, out);
     }
 
     fn peak(&self, _conditions: &TyreConditions) -> f64 {
