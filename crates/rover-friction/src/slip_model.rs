@@ -308,7 +308,7 @@ impl SlipFriction {
         let mut per_slip = [0.0; MAX_SHARED_WHEELS];
         self.wheels[0].tyre.mu_over_slip_batch(&slips[..n], &conditions[..n], &mut per_slip[..n]);
         for (contact, &per_slip) in contacts.iter_mut().zip(&per_slip) {
-            [contact.mu_x, contact.mu_y] = [per_slip * contact.slip_x, self.params.k_y * per_slip * contact.slip_y];
+            [contact.mu_x, contact.mu_y] = self.resultant_rule(per_slip, contact.slip_x, contact.slip_y);
         }
     }
 
@@ -328,6 +328,13 @@ impl SlipFriction {
         caster.trail(wheel.geometry.radius, contact.load, contact.slip_y, slope, peak)
     }
 
+    /// Equation (14) with signed slips, `[mu_x, mu_y] = mu(S_res) S / S_res` (the lateral
+    /// one times `k_y`), from `per_slip = mu(S_res) / S_res`, continuous at `S_res = 0`.
+    #[inline]
+    fn resultant_rule(&self, per_slip: f64, slip_x: f64, slip_y: f64) -> [f64; 2] {
+        [per_slip * slip_x, self.params.k_y * per_slip * slip_y]
+    }
+
     /// `[mu_x, mu_y]` with the signs of the slips, by the configured [`CombinedSlip`] rule.
     #[inline]
     fn combine(&self, tyre: &dyn TyreModel, slip_x: f64, slip_y: f64, conditions: &TyreConditions) -> [f64; 2] {
@@ -337,9 +344,7 @@ impl SlipFriction {
                 tyre.as_combined().map_or([0.0; 2], |c| c.mu_combined(slip_x, slip_y, conditions))
             }
             CombinedSlip::Resultant | CombinedSlip::Model => {
-                // Equation (14) with signed slips: mu(S_res) S / S_res, continuous at S_res = 0.
-                let per_slip = tyre.mu_over_slip(magnitude(slip_x, slip_y), conditions);
-                [per_slip * slip_x, k_y * per_slip * slip_y]
+                self.resultant_rule(tyre.mu_over_slip(magnitude(slip_x, slip_y), conditions), slip_x, slip_y)
             }
             CombinedSlip::FrictionEllipse => {
                 let (mu_x, mu_y) = (tyre.mu(slip_x, conditions), tyre.mu(slip_y, conditions));

@@ -306,15 +306,24 @@ impl Rover {
     /// current voltages, as [`OdeSystem::rhs`] computes them (bit for bit), with the load
     /// torques of the stored contact.
     fn update_actuator_rows(&mut self) {
-        let (state, derivative) = (&self.last.state, &mut self.last.derivative);
+        let mut derivative = std::mem::take(&mut self.last.derivative);
+        let state = &self.last.state;
         let mut power = 0.0;
-        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
-            let (x, voltage) = (&state[start..end], self.voltages[k]);
-            power += wheel.motor.outputs(x, voltage).supply_power;
-            let load = self.contact.wheels[k].load_torque;
-            wheel.motor.derivatives(x, voltage, load, &mut derivative[start..end]);
+        for ((wheel, &(start, end)), &voltage) in self.wheels.iter().zip(&self.actuator_ranges).zip(&self.voltages) {
+            power += wheel.motor.outputs(&state[start..end], voltage).supply_power;
         }
         derivative[index::ENERGY] = power;
+        self.actuator_derivatives(state, &mut derivative);
+        self.last.derivative = derivative;
+    }
+
+    /// The actuators' rows of `f` at `state`, under the current voltages and the load
+    /// torques of the stored contact.
+    fn actuator_derivatives(&self, state: &[f64], derivative: &mut [f64]) {
+        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
+            let load = self.contact.wheels[k].load_torque;
+            wheel.motor.derivatives(&state[start..end], self.voltages[k], load, &mut derivative[start..end]);
+        }
     }
 
     /// The commanded voltages.
@@ -559,10 +568,7 @@ impl OdeSystem for Rover {
         dx[index::R] = nu_dot.z;
         dx[index::ENERGY] = power;
 
-        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
-            let load = self.contact.wheels[k].load_torque;
-            wheel.motor.derivatives(&x[start..end], self.voltages[k], load, &mut dx[start..end]);
-        }
+        self.actuator_derivatives(x, dx);
         copy_short(&mut self.last.state, x);
         copy_short(&mut self.last.derivative, dx);
         self.last.valid = true;
