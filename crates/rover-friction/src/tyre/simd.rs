@@ -11,8 +11,7 @@
 //!
 //! Calling a `#[target_feature]` function is `unsafe` from code compiled without the
 //! feature (running it on a CPU without it would be undefined behaviour). The crate's
-//! only `unsafe` code is those two calls in [`map_on`], each right after its run-time
-//! check.
+//! only `unsafe` code is those calls in [`map_on`], each right after its run-time check.
 //!
 //! Every path performs the same IEEE operations on every value as the scalar `mu`
 //! (a kernel is written once, generic over [`Real`]; Rust never contracts `a * b + c`

@@ -85,9 +85,6 @@ pub(crate) fn solve_by_columns(columns: &[f64], n: usize, pivots: &[usize], b: &
     }
 }
 
-/// The largest system the stage matrix inverts explicitly (`super::small_inverse`).
-pub(crate) const SMALL: usize = 16;
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,12 +7,14 @@
 //! chain: its columns are summed in independent lanes. The Rosenbrock methods solve
 //! several times per factorisation, and Gauss-Jordan elimination on whole padded rows
 //! forms the inverse in about the time of an LU factorisation by scalar rows, so it pays
-//! for itself at once. Its rounding error is of order
-//! `cond(W) eps`, far below any integration tolerance; `W = I - h gamma J` is close to the
-//! identity where the steps are short and well conditioned where they are long (its
-//! eigenvalues `1 - h gamma lambda` have positive real parts for the stable rover).
+//! for itself at once. Its rounding error is of order `cond(W) eps`, far below any
+//! integration tolerance; `W = I - h gamma J` is close to the identity where the steps
+//! are short and well conditioned where they are long (its eigenvalues
+//! `1 - h gamma lambda` have positive real parts for the stable rover).
 
-use super::lu::SMALL;
+/// The largest system inverted here; the stage matrix of a larger one keeps its LU
+/// factors (`super::lu`).
+pub(crate) const SMALL: usize = 16;
 
 /// `fn $name(args) -> ret`: `SmallInverse::$portable(args)` compiled with the target
 /// feature `$feature` enabled, for a caller that has checked at run time that the CPU
@@ -94,13 +96,13 @@ impl SmallInverse {
     /// fused multiply-add), so every vector width gives the same bits.
     #[inline(always)]
     fn invert_portable(&mut self, a: &[f64], n: usize) -> bool {
-        let mut rows = [[0.0; SMALL]; SMALL];
-        for (row, values) in rows.iter_mut().zip(a[..n * n].chunks_exact(n)) {
-            row[..n].copy_from_slice(values);
-        }
         // A NaN or infinity would be skipped over by the unit-column test below.
         if !a[..n * n].iter().all(|v| v.is_finite()) {
             return false;
+        }
+        let mut rows = [[0.0; SMALL]; SMALL];
+        for (row, values) in rows.iter_mut().zip(a[..n * n].chunks_exact(n)) {
+            row[..n].copy_from_slice(values);
         }
         let mut swaps = [0; SMALL];
         for k in 0..n {

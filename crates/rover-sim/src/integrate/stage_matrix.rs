@@ -2,7 +2,7 @@
 //! finite-difference Jacobian reused over several steps, and the stage matrix
 //! `W = I - h gamma J`, factorised only when `J` changes or `h` leaves a reuse band.
 
-use super::small_inverse::SmallInverse;
+use super::small_inverse::{self, SmallInverse};
 use super::{OdeSystem, ensure_len, lu};
 use crate::SimError;
 
@@ -30,7 +30,7 @@ pub(crate) struct StageMatrix {
     w: Vec<f64>,
     /// The factors of `w`, column-major, for the solves of a large system.
     w_columns: Vec<f64>,
-    /// The inverse of `w` for the solves of a system of at most `lu::SMALL` states.
+    /// The inverse of `w` for the solves of a system of at most `small_inverse::SMALL` states.
     small: Box<SmallInverse>,
     pivots: Vec<usize>,
     probe: Vec<f64>,
@@ -178,7 +178,7 @@ impl StageMatrix {
             }
             w_row[i] = 1.0 - scale * j_row[i];
         }
-        let regular = if n <= lu::SMALL {
+        let regular = if n <= small_inverse::SMALL {
             self.small.invert(&self.w, n)
         } else {
             let regular = lu::factor(&mut self.w, n, &mut self.pivots);
@@ -208,7 +208,7 @@ impl StageMatrix {
     /// Solves `W x = b` in place with the current factors.
     pub(crate) fn solve(&self, b: &mut [f64]) {
         let n = self.pivots.len();
-        if n <= lu::SMALL {
+        if n <= small_inverse::SMALL {
             self.small.solve(b);
         } else {
             lu::solve_by_columns(&self.w_columns, n, &self.pivots, b);
