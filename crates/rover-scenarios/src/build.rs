@@ -3,15 +3,14 @@
 
 use std::sync::Arc;
 
-use rover_actuator::DcMotor;
-use rover_dynamics::{Damping, FlatTerrain, HeightMap, InclinedPlane, RigidBody, Terrain};
+use rover_dynamics::{Damping, RigidBody};
 use rover_friction::tyre::TyreModel;
 use rover_friction::{Friction, SlipFriction, SlipWheel, TorqueFriction, TorqueWheel, WheelGeometry};
 use rover_gnc::validate_waypoints;
 use rover_sim::{RoverBuilder, Simulation};
 use serde::{Deserialize, Serialize};
 
-use crate::config::{InputConfig, Scenario, TerrainConfig};
+use crate::config::{InputConfig, Scenario};
 use crate::controller::{AutopilotController, Controller};
 use crate::error::at;
 use crate::tyre_config::TyreConfig;
@@ -96,16 +95,16 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
         .damping(damping)
         .gravity(environment.gravity)
         .cog_height(rover_config.cog_height)
-        .terrain(terrain(&environment.terrain)?);
+        .terrain(environment.terrain.build()?);
     for (k, wheel) in rover_config.wheels.iter().enumerate() {
         let path = format!("rover.wheels[{k}]");
         let geometry = WheelGeometry { x: wheel.x, y: wheel.y, radius: wheel.radius };
         geometry.validate().map_err(|e| at(&path, e))?;
-        let motor = DcMotor::new(wheel.motor).map_err(|e| at(&format!("{path}.motor"), e))?;
+        let motor = wheel.motor.build(&format!("{path}.motor"))?;
         // Every tyre is validated, whichever model runs, so a file is valid or not as a whole.
         wheel.tyre.build(&format!("{path}.tyre"))?;
         geometries.push(geometry);
-        builder = builder.wheel(geometry, Box::new(motor));
+        builder = builder.wheel(geometry, motor);
     }
 
     let mut slip_params = rover_config.slip;
@@ -132,12 +131,18 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
             Box::new(SlipFriction::new(wheels, slip_params).map_err(|e| at("rover", e))?)
         }
         FrictionKind::Torque => {
-            let wheels = rover_config
-                .wheels
-                .iter()
-                .zip(&geometries)
-                .map(|(w, &geometry)| TorqueWheel { geometry, torque_constant: w.motor.torque_constant })
-                .collect();
+            // The torque model turns each motor's current into a push through its torque
+            // constant (paper section III-A): it needs the DC motor.
+            let mut wheels = Vec::with_capacity(geometries.len());
+            for (k, (w, &geometry)) in rover_config.wheels.iter().zip(&geometries).enumerate() {
+                let Some(motor) = w.motor.as_dc() else {
+                    return Err(ScenarioError::Invalid {
+                        path: format!("rover.wheels[{k}].motor"),
+                        message: "the torque model reads a DC motor's torque_constant; a registered actuator runs with the slip model only".into(),
+                    });
+                };
+                wheels.push(TorqueWheel { geometry, torque_constant: motor.torque_constant });
+            }
             Box::new(TorqueFriction::new(wheels, rover_config.torque).map_err(|e| at("rover.torque", e))?)
         }
     };
@@ -191,65 +196,6 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     Ok(Prepared { simulation, controller, steps })
 }
 
-fn terrain(config: &TerrainConfig) -> Result<Box<dyn Terrain>, ScenarioError> {
-    Ok(match *config {
-        TerrainConfig::HeightMap { ref file, origin_x, origin_y, dx, dy } => {
-            // The name is quoted (it may hold any character, a line break too), and only a
-            // regular file is read: a device or a pipe (`/dev/zero`, `/dev/stdin`) never ends.
-            let cannot = |why: String| ScenarioError::Invalid {
-                path: "environment.terrain.file".into(),
-                message: format!("cannot read {file:?}: {why}"),
-            };
-            match std::fs::metadata(file) {
-                Ok(meta) if meta.is_file() => {}
-                Ok(_) => return Err(cannot("not a regular file".into())),
-                Err(e) => return Err(cannot(e.to_string())),
-            }
-            let text = std::fs::read_to_string(file).map_err(|e| cannot(e.to_string()))?;
-            let map = HeightMap::from_csv_str(&text, [origin_x, origin_y], [dx, dy]).map_err(|e| {
-                let text = e.to_string();
-                match text.split_once(": ") {
-                    // Spacing and origin errors name the scenario keys; grid errors the file's cells.
-                    Some(("spacing.dx", m)) => {
-                        ScenarioError::Invalid { path: "environment.terrain.dx".into(), message: m.into() }
-                    }
-                    Some(("spacing.dy", m)) => {
-                        ScenarioError::Invalid { path: "environment.terrain.dy".into(), message: m.into() }
-                    }
-                    Some(("origin.x", m)) => {
-                        ScenarioError::Invalid { path: "environment.terrain.origin_x".into(), message: m.into() }
-                    }
-                    Some(("origin.y", m)) => {
-                        ScenarioError::Invalid { path: "environment.terrain.origin_y".into(), message: m.into() }
-                    }
-                    _ => ScenarioError::Invalid {
-                        path: "environment.terrain.file".into(),
-                        message: format!("{file:?}: {text}"),
-                    },
-                }
-            })?;
-            Box::new(map)
-        }
-        TerrainConfig::Flat => Box::new(FlatTerrain),
-        TerrainConfig::InclinedPlane { slope_deg, uphill_deg } => {
-            if !(slope_deg.is_finite() && slope_deg.abs() < 90.0) {
-                return Err(invalid(
-                    "environment.terrain.slope_deg",
-                    "must be finite and strictly between -90 and 90",
-                    slope_deg,
-                ));
-            }
-            if !uphill_deg.is_finite() {
-                return Err(invalid("environment.terrain.uphill_deg", "must be finite", uphill_deg));
-            }
-            Box::new(
-                InclinedPlane::new(slope_deg.to_radians(), uphill_deg.to_radians())
-                    .map_err(|e| at("environment.terrain", e))?,
-            )
-        }
-    })
-}
-
 /// The number of control periods in `duration`, which must be a whole number of them.
 fn whole_periods(duration: f64, period: f64) -> Result<u64, ScenarioError> {
     if !(duration.is_finite() && duration > 0.0) {
@@ -280,13 +226,6 @@ fn registered_controller(
             message: format!("no controller {kind:?} is registered in this program"),
         });
     };
-    let params = crate::registry::Params::new(params);
     let context = crate::registry::ControllerContext { rover, control_period };
-    let invalid = |e: crate::registry::ParamError| ScenarioError::Invalid {
-        path: format!("input.{}", e.key),
-        message: e.message,
-    };
-    let controller = factory(&params, &context).map_err(invalid)?;
-    params.finish().map_err(invalid)?;
-    Ok(controller)
+    crate::registry::build_registered("input", params, |p| factory(p, &context))
 }

@@ -2,12 +2,15 @@
 //! comments of the files under `scenarios/`; unknown keys are rejected.
 
 use rover_actuator::DcMotorParams;
+
+use crate::motor_config::MotorConfig;
 use rover_friction::{SlipModelParams, TorqueModelParams};
 
 use rover_sim::IntegratorConfig;
 use serde::{Deserialize, Serialize};
 
 pub use crate::input_config::InputConfig;
+pub use crate::terrain_config::TerrainConfig;
 use crate::tyre_config::TyreConfig;
 
 /// A complete scenario: rover, environment, inputs and simulation settings.
@@ -90,35 +93,6 @@ impl Default for EnvironmentConfig {
     }
 }
 
-/// The ground.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum TerrainConfig {
-    /// Level ground.
-    Flat,
-    /// A plane rising at `slope_deg` towards `uphill_deg` (from north, clockwise).
-    InclinedPlane {
-        /// Inclination (deg), strictly between -90 and 90.
-        slope_deg: f64,
-        /// Direction of steepest ascent (deg from north, clockwise).
-        uphill_deg: f64,
-    },
-    /// Heights on a regular grid, interpolated bilinearly, read from a CSV file: one row per
-    /// north grid line (the first row at `origin_x`), values running east from `origin_y`.
-    HeightMap {
-        /// Path of the CSV file (relative paths are taken from the working directory).
-        file: String,
-        /// North coordinate of the first row (m).
-        origin_x: f64,
-        /// East coordinate of the first column (m).
-        origin_y: f64,
-        /// Row spacing, northwards (m), > 0.
-        dx: f64,
-        /// Column spacing, eastwards (m), > 0.
-        dy: f64,
-    },
-}
-
 /// The rover: body, shared model parameters and wheels.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -151,8 +125,8 @@ pub struct WheelConfig {
     pub y: f64,
     /// Rolling radius (m), > 0.
     pub radius: f64,
-    /// Its motor.
-    pub motor: DcMotorParams,
+    /// Its motor: the built-in DC motor's parameters, or a registered actuator.
+    pub motor: MotorConfig,
     /// Its tyre (used by the slip model): a built-in model or a registered one.
     pub tyre: TyreConfig,
 }
@@ -188,7 +162,7 @@ pub fn reference_rover() -> RoverConfig {
         x,
         y,
         radius: 0.0635,
-        motor: DcMotorParams::LYNXMOTION,
+        motor: MotorConfig::Dc(DcMotorParams::LYNXMOTION),
         tyre: TyreConfig::default(),
     };
     RoverConfig {

@@ -26,11 +26,13 @@ pub mod fuzz;
 mod input;
 mod input_config;
 pub mod interrupt;
+mod motor_config;
 pub mod output;
 mod parse;
 pub mod registry;
 mod run;
 pub mod sweep;
+mod terrain_config;
 mod tyre_config;
 mod tyres;
 
@@ -45,6 +47,7 @@ pub use config::*;
 pub use controller::{AutopilotController, ControlStatus, Controller, Progress};
 pub use error::ScenarioError;
 pub use input::VoltageSchedule;
+pub use motor_config::MotorConfig;
 pub use run::{
     Discard, FinalState, MOVING_SPEED, RunObserver, RunSummary, TURNING_YAW_RATE, run, run_prepared, true_nav_state,
 };

@@ -1,5 +1,5 @@
 //! Models that scenario files can name without a change to the library: a [`Registry`] of
-//! tyre models and controllers by name, extended by user code and installed for the
+//! tyre models, actuators, terrains and controllers by name, extended by user code and installed for the
 //! process ([`Registry::install`]), so that every path that reads or builds a scenario
 //! (`rover run`, sweeps, `rover compare`, the Python package) resolves the same names.
 //!
@@ -31,6 +31,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 use std::sync::{Arc, OnceLock, PoisonError, RwLock};
 
+use rover_actuator::Actuator;
+use rover_dynamics::Terrain;
 use rover_friction::TyreModel;
 use rover_sim::Rover;
 use toml::{Table, Value};
@@ -38,6 +40,7 @@ use toml::{Table, Value};
 /// The TOML types the parameters come in, for factories that read tables or arrays.
 pub use toml;
 
+use crate::ScenarioError;
 use crate::controller::Controller;
 
 /// A bad parameter of a registered model: the key (inside the model's table) and what is wrong.
@@ -141,6 +144,12 @@ impl<'a> Params<'a> {
 /// Builds a registered tyre model from the parameters a file gives it.
 pub type TyreFactory = dyn Fn(&Params<'_>) -> Result<Box<dyn TyreModel>, ParamError> + Send + Sync;
 
+/// Builds a registered wheel actuator from the parameters a file gives it.
+pub type ActuatorFactory = dyn Fn(&Params<'_>) -> Result<Box<dyn Actuator>, ParamError> + Send + Sync;
+
+/// Builds a registered terrain from the parameters a file gives it.
+pub type TerrainFactory = dyn Fn(&Params<'_>) -> Result<Box<dyn Terrain>, ParamError> + Send + Sync;
+
 /// What a controller factory knows of the run it is built for.
 #[derive(Debug, Clone, Copy)]
 pub struct ControllerContext<'a> {
@@ -173,6 +182,8 @@ impl fmt::Debug for RegisteredTyre {
 #[derive(Clone, Default)]
 pub struct Registry {
     tyres: BTreeMap<String, RegisteredTyre>,
+    actuators: BTreeMap<String, Arc<ActuatorFactory>>,
+    terrains: BTreeMap<String, Arc<TerrainFactory>>,
     controllers: BTreeMap<String, Arc<ControllerFactory>>,
 }
 
@@ -180,6 +191,8 @@ impl fmt::Debug for Registry {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Registry")
             .field("tyres", &self.tyres.keys().collect::<Vec<_>>())
+            .field("actuators", &self.actuators.keys().collect::<Vec<_>>())
+            .field("terrains", &self.terrains.keys().collect::<Vec<_>>())
             .field("controllers", &self.controllers.keys().collect::<Vec<_>>())
             .finish()
     }
@@ -205,6 +218,29 @@ impl Registry {
         self
     }
 
+    /// Registers the wheel actuator `name` (`motor = { model = "NAME", ... }` in a file, where
+    /// the built-in DC motor is written as its parameters alone).
+    #[must_use]
+    pub fn actuator(
+        mut self,
+        name: &str,
+        build: impl Fn(&Params<'_>) -> Result<Box<dyn Actuator>, ParamError> + Send + Sync + 'static,
+    ) -> Self {
+        self.actuators.insert(name.into(), Arc::new(build));
+        self
+    }
+
+    /// Registers the terrain `name` (`[environment.terrain] kind = "NAME"` and its keys in a file).
+    #[must_use]
+    pub fn terrain(
+        mut self,
+        name: &str,
+        build: impl Fn(&Params<'_>) -> Result<Box<dyn Terrain>, ParamError> + Send + Sync + 'static,
+    ) -> Self {
+        self.terrains.insert(name.into(), Arc::new(build));
+        self
+    }
+
     /// Registers the controller `name` (`[input] kind = "NAME"` and its keys in a file).
     #[must_use]
     pub fn controller(
@@ -224,8 +260,8 @@ impl Registry {
     /// earlier model).
     ///
     /// # Panics
-    /// If a name is that of a built-in tyre model or input kind: a file naming it must
-    /// keep meaning the built-in.
+    /// If a name is that of a built-in tyre model, terrain or input kind: a file naming it
+    /// must keep meaning the built-in.
     pub fn install(self) {
         for name in self.tyres.keys() {
             assert!(
@@ -233,11 +269,16 @@ impl Registry {
                 "the tyre model name {name:?} is built in"
             );
         }
+        for name in self.terrains.keys() {
+            assert!(!BUILTIN_TERRAINS.contains(&name.as_str()), "the terrain kind {name:?} is built in");
+        }
         for name in self.controllers.keys() {
             assert!(!BUILTIN_INPUTS.contains(&name.as_str()), "the input kind {name:?} is built in");
         }
         let mut installed = installed().write().unwrap_or_else(PoisonError::into_inner);
         installed.tyres.extend(self.tyres);
+        installed.actuators.extend(self.actuators);
+        installed.terrains.extend(self.terrains);
         installed.controllers.extend(self.controllers);
     }
 
@@ -245,6 +286,18 @@ impl Registry {
     #[must_use]
     pub fn tyre_model(&self, name: &str) -> Option<&RegisteredTyre> {
         self.tyres.get(name)
+    }
+
+    /// The registered actuator `name`.
+    #[must_use]
+    pub fn actuator_factory(&self, name: &str) -> Option<&Arc<ActuatorFactory>> {
+        self.actuators.get(name)
+    }
+
+    /// The registered terrain `name`.
+    #[must_use]
+    pub fn terrain_factory(&self, name: &str) -> Option<&Arc<TerrainFactory>> {
+        self.terrains.get(name)
     }
 
     /// The registered controller `name`.
@@ -259,6 +312,18 @@ impl Registry {
         self.tyres.keys().cloned().collect()
     }
 
+    /// The registered actuators' names, in order.
+    #[must_use]
+    pub fn actuator_names(&self) -> Vec<String> {
+        self.actuators.keys().cloned().collect()
+    }
+
+    /// The registered terrains' names, in order.
+    #[must_use]
+    pub fn terrain_names(&self) -> Vec<String> {
+        self.terrains.keys().cloned().collect()
+    }
+
     /// The registered controllers' names, in order.
     #[must_use]
     pub fn controller_names(&self) -> Vec<String> {
@@ -269,6 +334,9 @@ impl Registry {
 /// The input kinds a scenario file has built in.
 pub const BUILTIN_INPUTS: [&str; 2] = ["voltage-schedule", "autopilot"];
 
+/// The terrain kinds a scenario file has built in.
+pub const BUILTIN_TERRAINS: [&str; 3] = ["flat", "inclined-plane", "height-map"];
+
 fn installed() -> &'static RwLock<Registry> {
     static INSTALLED: OnceLock<RwLock<Registry>> = OnceLock::new();
     INSTALLED.get_or_init(|| RwLock::new(Registry::new()))
@@ -278,6 +346,20 @@ fn installed() -> &'static RwLock<Registry> {
 #[must_use]
 pub fn current() -> Registry {
     installed().read().unwrap_or_else(PoisonError::into_inner).clone()
+}
+
+/// Runs a registered model's `factory` on the file's `params` (the table at `path`), then
+/// checks that it read every key: errors name the key under `path`.
+pub(crate) fn build_registered<T>(
+    path: &str,
+    params: &Table,
+    factory: impl FnOnce(&Params<'_>) -> Result<T, ParamError>,
+) -> Result<T, ScenarioError> {
+    let params = Params::new(params);
+    let invalid = |e: ParamError| ScenarioError::Invalid { path: format!("{path}.{}", e.key), message: e.message };
+    let built = factory(&params).map_err(invalid)?;
+    params.finish().map_err(invalid)?;
+    Ok(built)
 }
 
 /// Writes a registered model's table as a file has it: `tag_key = tag` first, then its keys.

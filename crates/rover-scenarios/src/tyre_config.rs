@@ -8,7 +8,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use toml::{Table, Value};
 
 use crate::ScenarioError;
-use crate::registry::{self, Params};
+use crate::registry;
 
 /// A tyre as a scenario names it: `model = "NAME"` and the model's keys beside it.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,14 +79,7 @@ impl TyreConfig {
                         message: format!("no tyre model {model:?} is registered in this program"),
                     });
                 };
-                let params = Params::new(params);
-                let invalid = |e: registry::ParamError| ScenarioError::Invalid {
-                    path: format!("{path}.{}", e.key),
-                    message: e.message,
-                };
-                let tyre = (registered.build)(&params).map_err(invalid)?;
-                params.finish().map_err(invalid)?;
-                Ok(tyre)
+                registry::build_registered(path, params, |p| (registered.build)(p))
             }
         }
     }

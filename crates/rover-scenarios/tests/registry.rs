@@ -1,11 +1,13 @@
 //! Models that scenario files name through the registry (issue 13, part 2). A process of
 //! its own: the registry is process-wide, and the other tests expect the built-ins alone.
 
+use rover_actuator::{DcMotor, DcMotorParams};
+use rover_dynamics::InclinedPlane;
 use rover_friction::{TyreConditions, TyreModel};
 use rover_scenarios::registry::{ParamError, Registry};
 use rover_scenarios::{
-    ControlStatus, Controller, Discard, FrictionKind, InputConfig, ScenarioError, TyreConfig, builtin, from_toml, run,
-    sweep, to_toml, tyre_config_from_label,
+    ControlStatus, Controller, Discard, FrictionKind, InputConfig, MotorConfig, ScenarioError, TerrainConfig,
+    TyreConfig, builtin, from_toml, run, sweep, to_toml, tyre_config_from_label,
 };
 use rover_sim::Simulation;
 
@@ -55,6 +57,22 @@ fn install() {
             let mu_max = p.number_in("mu_max", 0.6, "in (0, 2]", |v| v > 0.0 && v <= 2.0)?;
             let s0 = p.number_in("s0", 0.08, "greater than 0", |v| v > 0.0)?;
             Ok(Box::new(Shear { mu_max, s0 }))
+        })
+        // The built-in plane under another name: a registered terrain must run exactly as
+        // the built-in one with the same parameters.
+        .terrain("tilted", |p| {
+            let slope = p.number_in("slope_deg", 0.0, "in (-90, 90)", |v| v.abs() < 90.0)?;
+            let uphill = p.number("uphill_deg", 0.0)?;
+            InclinedPlane::new(slope.to_radians(), uphill.to_radians())
+                .map(|plane| Box::new(plane) as Box<dyn rover_dynamics::Terrain>)
+                .map_err(|e| ParamError::new("slope_deg", e.to_string()))
+        })
+        // The built-in motor under another name, with one parameter of its own.
+        .actuator("lynxmotion", |p| {
+            let supply_limit = p.number_in("supply_limit", 12.0, "greater than 0", |v| v > 0.0)?;
+            let motor = DcMotor::new(DcMotorParams { supply_limit, ..DcMotorParams::LYNXMOTION })
+                .map_err(|e| ParamError::new("supply_limit", e.to_string()))?;
+            Ok(Box::new(motor) as Box<dyn rover_actuator::Actuator>)
         })
         .controller("hold-voltage", |p, context| {
             let limit = 12.0;
@@ -139,6 +157,116 @@ fn a_registered_controller_drives_a_file_scenario() {
     let bad = from_toml(&text.replace("voltage = 6.0", "voltage = 60.0"), "held.toml").unwrap();
     let message = rover_scenarios::prepare(&bad, FrictionKind::Slip).err().unwrap().to_string();
     assert!(message.contains("input.voltage") && message.contains("in [-12, 12], got 60"), "{message}");
+}
+
+/// The straight line on the terrain table `terrain`, as a file would say it.
+fn on_terrain(terrain: &str) -> Result<rover_scenarios::Scenario, ScenarioError> {
+    let text = to_toml(&builtin("straight-line").unwrap()).unwrap();
+    let mut doc: toml::Table = text.parse().unwrap();
+    let terrain: toml::Table = terrain.parse().unwrap();
+    doc["environment"].as_table_mut().unwrap().insert("terrain".into(), toml::Value::Table(terrain));
+    from_toml(&toml::to_string(&doc).unwrap(), "terrain.toml")
+}
+
+#[test]
+fn a_registered_terrain_runs_exactly_as_the_builtin_it_reimplements() {
+    install();
+    let registered = on_terrain("kind = \"tilted\"\nslope_deg = 8.0\nuphill_deg = 30.0").unwrap();
+    assert!(
+        matches!(&registered.environment.terrain, TerrainConfig::Registered { kind, .. } if kind == "tilted"),
+        "{:?}",
+        registered.environment.terrain
+    );
+    assert_eq!(from_toml(&to_toml(&registered).unwrap(), "again").unwrap(), registered);
+    let builtin_plane = on_terrain("kind = \"inclined-plane\"\nslope_deg = 8.0\nuphill_deg = 30.0").unwrap();
+    for kind in [FrictionKind::Slip, FrictionKind::Torque] {
+        let a = run(&registered, kind, &mut Discard).unwrap();
+        let b = run(&builtin_plane, kind, &mut Discard).unwrap();
+        assert_eq!(a.final_state, b.final_state, "{kind:?}");
+        assert_eq!(a.supply_energy_j.to_bits(), b.supply_energy_j.to_bits(), "{kind:?}");
+    }
+}
+
+#[test]
+fn a_registered_terrains_bad_parameters_are_named_with_their_full_path() {
+    install();
+    let error = |terrain: &str| match on_terrain(terrain) {
+        Ok(scenario) => rover_scenarios::prepare(&scenario, FrictionKind::Slip).err().unwrap().to_string(),
+        Err(error) => error.to_string(),
+    };
+    let range = error("kind = \"tilted\"\nslope_deg = 95.0");
+    assert!(range.contains("environment.terrain.slope_deg") && range.contains("in (-90, 90), got 95"), "{range}");
+    let unknown = error("kind = \"tilted\"\nslope = 5.0");
+    assert!(
+        unknown.contains("environment.terrain.slope") && unknown.contains("reads slope_deg, uphill_deg"),
+        "{unknown}"
+    );
+    let kind = error("kind = \"tilded\"");
+    assert!(kind.contains("`tilded`") && kind.contains("a registered terrain: `tilted`"), "{kind}");
+    // The built-ins keep their own checks.
+    let builtin_range = error("kind = \"inclined-plane\"\nslope_deg = 95.0\nuphill_deg = 0.0");
+    assert!(builtin_range.contains("environment.terrain.slope_deg"), "{builtin_range}");
+}
+
+/// The straight line with the motor table `motor` on every wheel.
+fn with_motor_table(motor: &str) -> Result<rover_scenarios::Scenario, ScenarioError> {
+    let text = to_toml(&builtin("straight-line").unwrap()).unwrap();
+    let mut doc: toml::Table = text.parse().unwrap();
+    let motor: toml::Table = motor.parse().unwrap();
+    for wheel in doc["rover"]["wheels"].as_array_mut().unwrap() {
+        wheel.as_table_mut().unwrap().insert("motor".into(), toml::Value::Table(motor.clone()));
+    }
+    from_toml(&toml::to_string(&doc).unwrap(), "motor.toml")
+}
+
+#[test]
+fn a_registered_actuator_runs_exactly_as_the_builtin_motor_it_reimplements() {
+    install();
+    let registered = with_motor_table("model = \"lynxmotion\"\nsupply_limit = 12.0").unwrap();
+    assert!(
+        matches!(&registered.rover.wheels[3].motor, MotorConfig::Registered { model, .. } if model == "lynxmotion")
+    );
+    assert_eq!(from_toml(&to_toml(&registered).unwrap(), "again").unwrap(), registered);
+    let paper = builtin("straight-line").unwrap();
+    let a = run(&registered, FrictionKind::Slip, &mut Discard).unwrap();
+    let b = run(&paper, FrictionKind::Slip, &mut Discard).unwrap();
+    assert_eq!(a.final_state, b.final_state);
+    assert_eq!(a.supply_energy_j.to_bits(), b.supply_energy_j.to_bits());
+    // The torque model needs the DC motor's torque constant, and says so.
+    let torque = rover_scenarios::prepare(&registered, FrictionKind::Torque).err().unwrap().to_string();
+    assert!(torque.contains("rover.wheels[0].motor") && torque.contains("torque_constant"), "{torque}");
+}
+
+#[test]
+fn a_registered_actuators_bad_parameters_are_named_with_their_full_path() {
+    install();
+    let error = |motor: &str| match with_motor_table(motor) {
+        Ok(scenario) => rover_scenarios::prepare(&scenario, FrictionKind::Slip).err().unwrap().to_string(),
+        Err(error) => error.to_string(),
+    };
+    let range = error("model = \"lynxmotion\"\nsupply_limit = -1.0");
+    assert!(
+        range.contains("rover.wheels[0].motor.supply_limit") && range.contains("greater than 0, got -1"),
+        "{range}"
+    );
+    let unknown = error("model = \"lynxmotion\"\nresistance = 1.0");
+    assert!(
+        unknown.contains("rover.wheels[0].motor.resistance") && unknown.contains("reads supply_limit"),
+        "{unknown}"
+    );
+    let model = error("model = \"lynxmation\"");
+    assert!(model.contains("`lynxmation`") && model.contains("registered models are `lynxmotion`"), "{model}");
+    // The built-in motor's keys keep their full paths.
+    let builtin_key = error(
+        "resistance = \"x\"\ninductance = 0.0\ntorque_constant = 0.1\nback_emf_constant = 0.1\ninertia = 1e-4\nviscous_friction = 0.0\nwheel_friction = 0.0\nsupply_limit = 12.0",
+    );
+    assert!(builtin_key.contains("rover.wheels[0].motor.resistance: invalid type"), "{builtin_key}");
+}
+
+#[test]
+#[should_panic(expected = "built in")]
+fn a_builtin_terrain_name_cannot_be_registered() {
+    Registry::new().terrain("flat", |_| Err(ParamError::new("x", "never built"))).install();
 }
 
 #[test]

@@ -155,7 +155,9 @@ fn main() -> anyhow::Result<()> {
     let radius = sim.rover().wheels()[0].geometry.radius;
     let weight = sim.rover().body().mass() * sim.rover().gravity();
     // Feed-forward: the voltage at which the unloaded motor turns the wheel at the target speed.
-    let volts_to_speed = DcMotor::new(scenario.rover.wheels[0].motor)?.steady_state_speed(1.0, 0.0) * radius;
+    let volts_to_speed = DcMotor::new(*scenario.rover.wheels[0].motor.as_dc().context("a DC motor")?)?
+        .steady_state_speed(1.0, 0.0)
+        * radius;
     let feed_forward = TARGET_SPEED / volts_to_speed;
 
     let start = rolling_state(sim, START_SPEED);

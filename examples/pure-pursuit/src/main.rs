@@ -147,7 +147,8 @@ fn main() -> anyhow::Result<()> {
     let mut prepared = prepare(&scenario, kind)?;
     let rover = prepared.simulation.rover();
     let wheel = &scenario.rover.wheels[0];
-    let motor = DcMotor::new(wheel.motor)?;
+    let dc = wheel.motor.as_dc().context("serpentine-2d's wheels have DC motors")?;
+    let motor = DcMotor::new(*dc)?;
     prepared.controller = Box::new(PurePursuit {
         waypoints: waypoints.clone(),
         look_ahead: 0.35,
@@ -159,7 +160,7 @@ fn main() -> anyhow::Result<()> {
         half_track: wheel.y.abs(),
         radius: wheel.radius,
         is_left: rover.wheels().iter().map(|w| w.geometry.is_left()).collect(),
-        supply_limit: wheel.motor.supply_limit,
+        supply_limit: dc.supply_limit,
         reached: 0,
     });
     let dir = Path::new("out/pure-pursuit/serpentine-2d/slip");

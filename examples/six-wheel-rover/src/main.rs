@@ -87,7 +87,7 @@ fn six_wheel_serpentine() -> anyhow::Result<Scenario> {
                 x,
                 y,
                 radius: WHEEL_RADIUS,
-                motor: GEARED_MOTOR,
+                motor: GEARED_MOTOR.into(),
                 tyre: tyre.into(),
             })
         })

@@ -28,10 +28,11 @@ fn scenario() -> impl Strategy<Value = (Scenario, FrictionKind)> {
                 let spec = TyreSpec::default_for(TyreSpec::MODEL_NAMES[tyre]).unwrap();
                 for wheel in &mut s.rover.wheels {
                     wheel.tyre = spec.into();
-                    wheel.motor.resistance = resistance;
-                    wheel.motor.torque_constant = constant;
-                    wheel.motor.back_emf_constant = constant;
-                    wheel.motor.inertia = rotor;
+                    let motor = wheel.motor.as_dc_mut().unwrap();
+                    motor.resistance = resistance;
+                    motor.torque_constant = constant;
+                    motor.back_emf_constant = constant;
+                    motor.inertia = rotor;
                 }
                 s.environment.terrain = TerrainConfig::InclinedPlane { slope_deg: slope, uphill_deg: uphill };
                 (s, if slip { FrictionKind::Slip } else { FrictionKind::Torque })

@@ -199,11 +199,11 @@ fn with_bad_value(field: usize, value: f64) -> (Scenario, &'static str) {
             "rover.wheels[2].radius"
         }
         3 => {
-            s.rover.wheels[1].motor.resistance = value;
+            s.rover.wheels[1].motor.as_dc_mut().unwrap().resistance = value;
             "rover.wheels[1].motor.resistance"
         }
         4 => {
-            s.rover.wheels[3].motor.supply_limit = value;
+            s.rover.wheels[3].motor.as_dc_mut().unwrap().supply_limit = value;
             "rover.wheels[3].motor.supply_limit"
         }
         5 => {
@@ -223,7 +223,7 @@ fn with_bad_value(field: usize, value: f64) -> (Scenario, &'static str) {
             "rover.cog_height"
         }
         9 => {
-            s.rover.wheels[0].motor.inertia = value;
+            s.rover.wheels[0].motor.as_dc_mut().unwrap().inertia = value;
             "rover.wheels[0].motor.inertia"
         }
         10 => {
@@ -243,7 +243,7 @@ fn with_bad_value(field: usize, value: f64) -> (Scenario, &'static str) {
             "rover.slip.low_speed.velocity_floor"
         }
         13 => {
-            s.rover.wheels[2].motor.torque_constant = value;
+            s.rover.wheels[2].motor.as_dc_mut().unwrap().torque_constant = value;
             "rover.wheels[2].motor.torque_constant"
         }
         14 => {
@@ -251,7 +251,7 @@ fn with_bad_value(field: usize, value: f64) -> (Scenario, &'static str) {
             "rover.slip.caster.vertical_stiffness"
         }
         _ => {
-            s.rover.wheels[3].motor.back_emf_constant = value;
+            s.rover.wheels[3].motor.as_dc_mut().unwrap().back_emf_constant = value;
             "rover.wheels[3].motor.back_emf_constant"
         }
     };

@@ -77,7 +77,7 @@ impl<'a> Books<'a> {
         let drag = 0.5 * self.scenario.environment.air_density * rover.drag_coefficient * rover.frontal_area;
         let mut p = Powers { air_drag: drag * u.abs().powi(3), ..Powers::default() };
         for (w, config) in s.wheels.iter().zip(&rover.wheels) {
-            let motor = &config.motor;
+            let motor = config.motor.as_dc().unwrap();
             p.ohmic += motor.resistance * w.current * w.current;
             p.viscous += (motor.viscous_friction + motor.wheel_friction) * w.omega * w.omega;
         }
@@ -97,7 +97,8 @@ impl<'a> Books<'a> {
                 let speed = u.hypot(v);
                 let (sin_beta, cos_beta) = if speed > 0.0 { (v / speed, u.abs() / speed) } else { (0.0, 1.0) };
                 for (w, config) in s.wheels.iter().zip(&rover.wheels) {
-                    let push = config.motor.torque_constant * w.current * params.efficiency(w.current) / config.radius;
+                    let push = config.motor.as_dc().unwrap().torque_constant * w.current * params.efficiency(w.current)
+                        / config.radius;
                     p.thrust += push * (cos_beta * u + sin_beta * v) - config.y * push * r;
                 }
             }
@@ -120,7 +121,7 @@ impl<'a> Books<'a> {
             .wheels
             .iter()
             .zip(&self.scenario.rover.wheels)
-            .map(|(w, config)| 0.5 * config.motor.inductance * w.current * w.current)
+            .map(|(w, config)| 0.5 * config.motor.as_dc().unwrap().inductance * w.current * w.current)
             .sum();
         s.mechanical_energy + magnetic
     }
