@@ -244,6 +244,21 @@ fn walk(text: &str) -> Vec<(String, Option<&'static str>)> {
     out
 }
 
+/// The comment of a `kind` or `model` line that names a model registered in this program
+/// (its keys are the model's own, which the built-in comments do not describe).
+fn registered_model(key: &str, line: &str) -> Option<&'static str> {
+    if key != "kind" && key != "model" {
+        return None;
+    }
+    let name = line.split_once(" = ")?.1.trim().trim_matches('"');
+    let registry = crate::registry::current();
+    let registered = registry.tyre_model(name).is_some()
+        || registry.actuator_factory(name).is_some()
+        || registry.terrain_factory(name).is_some()
+        || registry.controller_factory(name).is_some();
+    registered.then_some("registered by this program (rover_scenarios::registry); its keys are its own")
+}
+
 /// `text` (as printed by the TOML serialiser) with a comment above each table and after each key.
 #[must_use]
 pub fn annotate(text: &str) -> String {
@@ -267,7 +282,7 @@ pub fn annotate(text: &str) -> String {
         } else if let Some((key, _)) = trimmed.split_once(" = ") {
             let path = if table.is_empty() { key.to_string() } else { format!("{table}.{key}") };
             out.push_str(line);
-            if let Some(doc) = lookup(KEYS, &path) {
+            if let Some(doc) = registered_model(key, line).or_else(|| lookup(KEYS, &path)) {
                 out.push_str("  # ");
                 out.push_str(doc);
             }
