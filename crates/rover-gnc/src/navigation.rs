@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::GncError;
 use crate::config::NoiseConfig;
-use crate::rng::Xoshiro256StarStar;
+use crate::rng::NoiseRng;
 
 /// The planar state of the rover as navigation reports it.
 ///
@@ -69,7 +69,7 @@ struct Noise {
 ///
 /// Ideal ([`Navigation::ideal`], the default) returns the truth unchanged.
 /// Noisy ([`Navigation::with_noise`]) adds independent zero-mean Gaussian
-/// noise to each measured quantity, drawn from a [`Xoshiro256StarStar`]
+/// noise to each measured quantity, drawn from a [`NoiseRng`]
 /// seeded from the configuration, so a run is reproducible bit for bit.
 ///
 /// ```
@@ -85,7 +85,7 @@ struct Noise {
 /// ```
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Navigation {
-    noise: Option<(Noise, Xoshiro256StarStar)>,
+    noise: Option<(Noise, NoiseRng)>,
 }
 
 impl Navigation {
@@ -107,7 +107,7 @@ impl Navigation {
             velocity_std: config.velocity_std,
             yaw_rate_std: config.yaw_rate_std,
         };
-        Ok(Self { noise: Some((noise, Xoshiro256StarStar::new(config.seed))) })
+        Ok(Self { noise: Some((noise, NoiseRng::new(config.seed))) })
     }
 
     /// True when no noise is added.

@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 
 use approx::assert_abs_diff_eq;
-use rover_gnc::rng::Xoshiro256StarStar;
+use rover_gnc::rng::NoiseRng;
 use rover_gnc::{NavState, Navigation, NoiseConfig};
 
 fn truth() -> NavState {
@@ -62,7 +62,7 @@ fn noise_is_zero_mean_with_the_configured_deviation() {
 fn gaussian_generator_has_unit_variance_and_a_pinned_sequence() {
     // The polar method gives N(0, 1); the first samples of a seed are pinned so that a platform or refactor
     // change shows. An independent Python transcription (math.log) gives the same four values.
-    let mut g = Xoshiro256StarStar::new(2024);
+    let mut g = NoiseRng::new(2024);
     let pinned: [u64; 4] = [0x3fe9_356a_7a1b_be22, 0xbfe7_809a_df63_7526, 0xbfe4_5648_f30d_6b8e, 0xbff7_625d_e4f9_85f6];
     for (bits, value) in pinned.into_iter().zip([
         0.787_770_498_745_832_5,
