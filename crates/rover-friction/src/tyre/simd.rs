@@ -5,13 +5,13 @@
 //! numpy, the peer of `scripts/bench-pacejka-peer.sh`, picks those at run time. This
 //! module does the same for a [`LaneKernel`]: [`map`] detects the CPU's features
 //! (`is_x86_feature_detected!`, which caches the answer in std's own atomic) and runs
-//! a copy of the batch loop compiled with `#[target_feature]` for AVX-512 or AVX2,
+//! a copy of the batch loop compiled for AVX-512 or AVX2,
 //! falling back to the portable loop. Other architectures always take the portable
 //! loop.
 //!
-//! Calling a `#[target_feature]` function is `unsafe` from code compiled without the
-//! feature (running it on a CPU without it would be undefined behaviour). The crate's
-//! only `unsafe` code is those calls in [`map_on`], each right after its run-time check.
+//! The copies and their dispatch are the `multiversion` crate's: it compiles a function
+//! once per listed target and calls the copy the CPU can run, so this module has no
+//! `unsafe` code of its own.
 //!
 //! Every path performs the same IEEE operations on every value as the scalar `mu`
 //! (a kernel is written once, generic over [`Real`]; Rust never contracts `a * b + c`
@@ -211,7 +211,6 @@ pub(crate) fn map<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
 }
 
 /// [`map`] on the given path; a path that this CPU lacks falls back to the portable loop.
-#[allow(unsafe_code)]
 pub(crate) fn map_on<K: LaneKernel>(path: Path, kernel: &K, xs: &[f64], out: &mut [f64]) {
     match path {
         // A batch of a few values (the slip model's wheels) runs fastest in 256-bit
@@ -219,21 +218,12 @@ pub(crate) fn map_on<K: LaneKernel>(path: Path, kernel: &K, xs: &[f64], out: &mu
         // halves, which lengthens the kernel's long chain of dependent operations.
         #[cfg(target_arch = "x86_64")]
         Path::Avx512 if xs.len().min(out.len()) <= x86::SHORT && std::arch::is_x86_feature_detected!("avx2") => {
-            // SAFETY: `avx2_short` is compiled with AVX2 enabled, which this CPU has: it
-            // was detected at run time just above. Its body is safe code.
-            unsafe { x86::avx2_short(kernel, xs, out) }
+            x86::avx2_short(kernel, xs, out);
         }
         #[cfg(target_arch = "x86_64")]
-        Path::Avx512 if std::arch::is_x86_feature_detected!("avx512f") => {
-            // SAFETY: `avx512` is compiled with AVX-512F enabled, which this CPU has: it
-            // was detected at run time just above. Its body is safe code.
-            unsafe { x86::avx512(kernel, xs, out) }
-        }
+        Path::Avx512 if std::arch::is_x86_feature_detected!("avx512f") => x86::avx512(kernel, xs, out),
         #[cfg(target_arch = "x86_64")]
-        Path::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
-            // SAFETY: as above, for AVX2.
-            unsafe { x86::avx2(kernel, xs, out) }
-        }
+        Path::Avx2 if std::arch::is_x86_feature_detected!("avx2") => x86::avx2(kernel, xs, out),
         _ => portable(kernel, xs, out),
     }
 }
@@ -260,21 +250,6 @@ fn packs<K: LaneKernel, const L: usize>(kernel: &K, xs: &[f64], out: &mut [f64])
     last_pack(xs, x_packs.remainder().len(), out_packs.into_remainder(), |x: &[f64; L]| kernel.eval(Pack(*x)).0);
 }
 
-/// [`packs`] through `pack`, a function kept out of line: the compiler vectorises the
-/// pack inside it. (Passed as a closure into [`packs`]' loop, a kernel this long is not
-/// inlined at two call sites, so the inlined driver calls the kernel itself.)
-#[inline(always)]
-fn packs_out_of_line<const L: usize>(xs: &[f64], out: &mut [f64], pack: impl Fn(&[f64; L]) -> [f64; L]) {
-    let n = xs.len().min(out.len());
-    let (xs, out) = (&xs[..n], &mut out[..n]);
-    let mut x_packs = xs.chunks_exact(L);
-    let mut out_packs = out.chunks_exact_mut(L);
-    for (y, x) in (&mut out_packs).zip(&mut x_packs) {
-        y.copy_from_slice(&pack(x.try_into().expect("chunks of L")));
-    }
-    last_pack(xs, x_packs.remainder().len(), out_packs.into_remainder(), pack);
-}
-
 /// The last `out.len()` values of `xs`, fewer than a pack, through `pack` padded with zeros.
 #[inline(always)]
 fn last_pack<const L: usize>(xs: &[f64], rest: usize, out: &mut [f64], pack: impl FnOnce(&[f64; L]) -> [f64; L]) {
@@ -288,42 +263,37 @@ fn last_pack<const L: usize>(xs: &[f64], rest: usize, out: &mut [f64], pack: imp
 /// The loops compiled for AVX2 and AVX-512F. The pack sizes and the inlining are what
 /// ran fastest on an AMD Zen 4 with rustc 1.95 (`docs/performance.md`): with AVX2, as
 /// in the portable loop, packs of 8 lanes (two vectors) with the kernel inlined into the
-/// loop; with AVX-512, packs of 32 lanes (four vectors) evaluated out of line. Inlined,
-/// AVX-512 packs of 8 or 16 lanes were vectorised across packs, with gathers, and ran
-/// slower.
+/// loop; with AVX-512, packs of 32 lanes (four vectors), also inlined (as fast, within
+/// the noise, as the kernel kept out of line, which was measured in 2026-12: packs of 8 or
+/// 16 lanes were vectorised across packs, with gathers, and ran slower); short batches in
+/// packs of 4 lanes, one 256-bit vector.
+///
+/// Each function is compiled for its one target by `multiversion` and, on a CPU without
+/// that target's feature, for the build's own target: [`map_on`] calls them only after
+/// checking the feature, so the second copy is never taken there.
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::{LaneKernel, Pack, packs, packs_out_of_line};
+    use multiversion::multiversion;
 
-    #[target_feature(enable = "avx2")]
+    use super::{LaneKernel, packs};
+
+    #[multiversion(targets("x86_64+avx2"))]
     pub(super) fn avx2<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
         packs::<K, 8>(kernel, xs, out);
     }
 
-    #[target_feature(enable = "avx512f")]
+    #[multiversion(targets("x86_64+avx512f"))]
     pub(super) fn avx512<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
-        packs_out_of_line::<32>(xs, out, |x| avx512_pack(kernel, x));
+        packs::<K, 32>(kernel, xs, out);
     }
 
     /// The longest batch taken by [`avx2_short`] on a CPU with AVX-512: two packs of one
     /// 256-bit vector each (a pack of 32 would evaluate mostly padding).
     pub(super) const SHORT: usize = 8;
 
-    #[target_feature(enable = "avx2")]
+    #[multiversion(targets("x86_64+avx2"))]
     pub(super) fn avx2_short<K: LaneKernel>(kernel: &K, xs: &[f64], out: &mut [f64]) {
-        packs_out_of_line::<4>(xs, out, |x| avx2_short_pack(kernel, x));
-    }
-
-    #[target_feature(enable = "avx2")]
-    #[inline(never)]
-    fn avx2_short_pack<K: LaneKernel>(kernel: &K, x: &[f64; 4]) -> [f64; 4] {
-        kernel.eval(Pack(*x)).0
-    }
-
-    #[target_feature(enable = "avx512f")]
-    #[inline(never)]
-    fn avx512_pack<K: LaneKernel>(kernel: &K, x: &[f64; 32]) -> [f64; 32] {
-        kernel.eval(Pack(*x)).0
+        packs::<K, 4>(kernel, xs, out);
     }
 }
 

@@ -17,20 +17,14 @@
 pub(crate) const SMALL: usize = 16;
 
 /// `fn $name(args) -> ret`: `SmallInverse::$portable(args)` compiled with the target
-/// feature `$feature` enabled, for a caller that has checked at run time that the CPU
-/// has it.
+/// feature `$feature` enabled (by `multiversion`, with a copy for the build's own target
+/// that the callers, which check the feature first, never take).
 macro_rules! compiled_with {
     ($feature:literal, $name:ident = $portable:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         #[cfg(target_arch = "x86_64")]
-        #[allow(unsafe_code)]
+        #[multiversion::multiversion(targets($feature))]
         fn $name($($arg: $ty),*) -> $ret {
-            #[target_feature(enable = $feature)]
-            fn kernel($($arg: $ty),*) -> $ret {
-                SmallInverse::$portable($($arg),*)
-            }
-            // SAFETY: the caller checked at run time that the CPU has the one feature the
-            // kernel is compiled for.
-            unsafe { kernel($($arg),*) }
+            SmallInverse::$portable($($arg),*)
         }
     };
 }
@@ -81,10 +75,10 @@ impl SmallInverse {
         self.solve_portable(b);
     }
 
-    compiled_with!("avx512f", invert_avx512 = invert_portable(this: &mut SmallInverse, a: &[f64], n: usize) -> bool);
-    compiled_with!("avx2", invert_avx2 = invert_portable(this: &mut SmallInverse, a: &[f64], n: usize) -> bool);
-    compiled_with!("avx512f", solve_avx512 = solve_portable(this: &SmallInverse, b: &mut [f64]) -> ());
-    compiled_with!("avx2", solve_avx2 = solve_portable(this: &SmallInverse, b: &mut [f64]) -> ());
+    compiled_with!("x86_64+avx512f", invert_avx512 = invert_portable(this: &mut SmallInverse, a: &[f64], n: usize) -> bool);
+    compiled_with!("x86_64+avx2", invert_avx2 = invert_portable(this: &mut SmallInverse, a: &[f64], n: usize) -> bool);
+    compiled_with!("x86_64+avx512f", solve_avx512 = solve_portable(this: &SmallInverse, b: &mut [f64]) -> ());
+    compiled_with!("x86_64+avx2", solve_avx2 = solve_portable(this: &SmallInverse, b: &mut [f64]) -> ());
 
     /// Gauss-Jordan in place on rows padded to `SMALL` lanes, a whole row per operation:
     /// at column `k`, the row with the largest entry there is swapped into row `k`, the
