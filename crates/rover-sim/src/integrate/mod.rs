@@ -5,6 +5,7 @@
 //! Integrators own their work vectors: after the first call they never allocate.
 
 mod dopri5;
+mod explicit;
 mod lu;
 mod rk4;
 mod ros2;

@@ -1,3 +1,4 @@
+use super::explicit::{ExplicitStepper, RK4};
 use super::{AdvanceStats, Integrator, OdeSystem, ensure_len};
 use crate::SimError;
 
@@ -7,8 +8,8 @@ use crate::SimError;
 #[derive(Debug, Clone, Default)]
 pub struct Rk4 {
     substeps: u32,
-    k: [Vec<f64>; 4],
-    tmp: Vec<f64>,
+    stepper: ExplicitStepper<4>,
+    next: Vec<f64>,
 }
 
 impl Rk4 {
@@ -32,34 +33,17 @@ impl Integrator for Rk4 {
         x: &mut [f64],
     ) -> Result<AdvanceStats, SimError> {
         let n = system.dim();
-        for k in &mut self.k {
-            ensure_len(k, n);
-        }
-        ensure_len(&mut self.tmp, n);
+        self.stepper.open(n);
+        ensure_len(&mut self.next, n);
         let h = dt / f64::from(self.substeps);
-        let [k1, k2, k3, k4] = &mut self.k;
-        let tmp = &mut self.tmp;
         for step in 0..self.substeps {
             let t0 = t + f64::from(step) * h;
-            system.rhs(t0, x, k1)?;
-            axpy(tmp, x, 0.5 * h, k1);
-            system.rhs(t0 + 0.5 * h, tmp, k2)?;
-            axpy(tmp, x, 0.5 * h, k2);
-            system.rhs(t0 + 0.5 * h, tmp, k3)?;
-            axpy(tmp, x, h, k3);
-            system.rhs(t0 + h, tmp, k4)?;
-            for i in 0..n {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            self.stepper.first_stage(system, t0, x)?;
+            self.stepper.later_stages(&RK4, system, t0, h, x)?;
+            self.stepper.solution(&RK4, h, x, &mut self.next);
+            x.copy_from_slice(&self.next);
         }
         let steps = u64::from(self.substeps);
         Ok(AdvanceStats { steps, rejected: 0, rhs_evals: 4 * steps, jacobians: 0 })
-    }
-}
-
-/// `out = x + a * k`.
-fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
-    for ((o, &xi), &ki) in out.iter_mut().zip(x).zip(k) {
-        *o = xi + a * ki;
     }
 }
