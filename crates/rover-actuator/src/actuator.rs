@@ -42,13 +42,10 @@ pub trait Actuator: Send + Sync + Debug {
         applied * self.current(state, voltage)
     }
 
-    /// True when [`Actuator::omega`] and [`Actuator::current`] do not depend on the command
-    /// voltage, which then enters only the derivatives and the supply power (a motor whose
-    /// current is a state). The rover then answers a voltage change at an evaluated state
-    /// by recomputing the actuators alone: the friction model sees only speeds and
-    /// currents. The default, `false`, is always correct; `true` must be exact.
-    fn outputs_ignore_voltage(&self) -> bool {
-        false
+    /// What the simulator may rely on, declared once ([`ActuatorHints`]). The default,
+    /// nothing, is always correct.
+    fn hints(&self) -> ActuatorHints {
+        ActuatorHints::NONE
     }
 
     /// Which outputs state `s` of this actuator enters: a state that enters neither the
@@ -71,6 +68,22 @@ pub trait Actuator: Send + Sync + Debug {
             drive_torque: self.drive_torque(state, voltage),
         }
     }
+}
+
+/// Properties of an actuator's equations the simulator can exploit, declared once (in the
+/// manner of rapier's `ActiveHooks` flags). A `true` must be exact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ActuatorHints {
+    /// [`Actuator::omega`] and [`Actuator::current`] do not depend on the command voltage,
+    /// which then enters only the derivatives and the supply power (a motor whose current
+    /// is a state). The rover then answers a voltage change at an evaluated state by
+    /// recomputing the actuators alone: the friction model sees only speeds and currents.
+    pub outputs_ignore_voltage: bool,
+}
+
+impl ActuatorHints {
+    /// Nothing assumed: the safe declaration.
+    pub const NONE: Self = Self { outputs_ignore_voltage: false };
 }
 
 /// What the rest of the rover reads from an actuator at one state.

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Actuator, ActuatorError, ActuatorOutputs, StateOutputs};
+use crate::{Actuator, ActuatorError, ActuatorHints, ActuatorOutputs, StateOutputs};
 
 /// Parameters of a DC motor, referred to the wheel shaft.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -180,8 +180,8 @@ impl Actuator for DcMotor {
     }
 
     /// With inductance the current is a state; without, it is `(V - Ke omega) / R`.
-    fn outputs_ignore_voltage(&self) -> bool {
-        self.has_inductance()
+    fn hints(&self) -> ActuatorHints {
+        ActuatorHints { outputs_ignore_voltage: self.has_inductance() }
     }
 
     fn outputs(&self, state: &[f64], voltage: f64) -> ActuatorOutputs {

@@ -18,6 +18,6 @@ mod actuator;
 mod dc_motor;
 mod error;
 
-pub use actuator::{Actuator, ActuatorOutputs, StateOutputs};
+pub use actuator::{Actuator, ActuatorHints, ActuatorOutputs, StateOutputs};
 pub use dc_motor::{DcMotor, DcMotorParams};
 pub use error::ActuatorError;

@@ -91,6 +91,22 @@ impl FrictionOutput {
     }
 }
 
+/// What a friction model reads of [`FrictionInput`], declared once (in the manner of
+/// rapier's `ActiveHooks` flags). A `false` must be exact: a property test checks the
+/// slip model's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrictionReads {
+    /// The model reads [`FrictionInput::motor_current`] (the torque model's push, the slip
+    /// model's wheel-spin balance). If not, the simulator takes the Jacobian columns of
+    /// states that enter only the currents from the actuators alone.
+    pub motor_current: bool,
+}
+
+impl FrictionReads {
+    /// Everything: the safe declaration.
+    pub const ALL: Self = Self { motor_current: true };
+}
+
 /// A model of the wheel-ground interaction: from body and wheel state to the body
 /// wrench and the load torque on every wheel.
 ///
@@ -115,12 +131,10 @@ pub trait Friction: Send + Sync + Debug {
     /// Writes the initial values of the model's states.
     fn initial_state(&self, _state: &mut [f64]) {}
 
-    /// False when the model never reads [`FrictionInput::motor_current`] (its forces come
-    /// from slip, not from the motors' currents). The default, true, is always correct;
-    /// `false` must be exact: the simulator then takes the Jacobian columns of states
-    /// that enter only the currents from the actuators alone.
-    fn reads_motor_current(&self) -> bool {
-        true
+    /// What the model reads of its inputs, declared once ([`FrictionReads`]). The default,
+    /// everything, is always correct.
+    fn reads(&self) -> FrictionReads {
+        FrictionReads::ALL
     }
 
     /// Evaluates the ground forces into `out` (sized by [`FrictionOutput::with_wheels`])

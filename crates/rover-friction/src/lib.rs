@@ -49,7 +49,7 @@ pub mod tyre;
 
 pub use caster::CasterOffset;
 pub use error::FrictionError;
-pub use friction::{Friction, FrictionInput, FrictionOutput, WheelContact};
+pub use friction::{Friction, FrictionInput, FrictionOutput, FrictionReads, WheelContact};
 pub use geometry::WheelGeometry;
 pub use load::{LoadModel, LoadStatus, WeightDistribution};
 pub use slip::{LowSpeed, Slip, SlipNormalisation, Standstill, wheel_centre_velocity};

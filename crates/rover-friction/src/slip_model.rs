@@ -10,7 +10,9 @@ use crate::load_transfer::{self, Spin};
 use crate::slip::{LowSpeed, magnitude, wheel_kinematics};
 use crate::standstill::{DEFLECTION_STATES, has_deflection, transient_slip};
 use crate::tyre::{SlipVelocity, TyreConditions, TyreModel};
-use crate::{CasterOffset, Friction, FrictionError, FrictionInput, FrictionOutput, WheelContact, WheelGeometry};
+use crate::{
+    CasterOffset, Friction, FrictionError, FrictionInput, FrictionOutput, FrictionReads, WheelContact, WheelGeometry,
+};
 
 /// Parameters of the slip model that are not per wheel.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -508,8 +510,8 @@ impl Friction for SlipFriction {
 
     /// Forces come from slip and load; the loads read the motors' drive torques (hence
     /// their currents) when the balance holds the wheels' spin.
-    fn reads_motor_current(&self) -> bool {
-        self.params.load_balance == LoadBalance::WithWheelSpin
+    fn reads(&self) -> FrictionReads {
+        FrictionReads { motor_current: self.params.load_balance == LoadBalance::WithWheelSpin }
     }
 
     fn initial_state(&self, state: &mut [f64]) {

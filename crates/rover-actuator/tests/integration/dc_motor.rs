@@ -275,7 +275,7 @@ proptest! {
             }
         }
         prop_assert_eq!(motor.state_enters(0).speed, true);
-        if motor.outputs_ignore_voltage() {
+        if motor.hints().outputs_ignore_voltage {
             prop_assert_eq!(at(state, voltage), at(state, voltage + change));
         } else {
             // Within the supply limit the quasi-static current follows the voltage.

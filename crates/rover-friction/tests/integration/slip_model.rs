@@ -164,9 +164,9 @@ proptest! {
         // from their currents) and says so. Either way the currents themselves never
         // enter: any currents give the same output, bit for bit.
         let paper = model_with(SlipModelParams { load_balance: LoadBalance::Paper, ..SlipModelParams::default() });
-        prop_assert!(!paper.reads_motor_current());
+        prop_assert!(!paper.reads().motor_current);
         let model = model();
-        prop_assert!(model.reads_motor_current());
+        prop_assert!(model.reads().motor_current);
         let with_currents = {
             let mut out = FrictionOutput::with_wheels(4);
             let input = FrictionInput {

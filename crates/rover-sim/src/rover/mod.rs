@@ -155,7 +155,7 @@ impl Rover {
             // output depends on the voltage, only the actuators' rows of the last
             // evaluation change. A closed loop sets new voltages every control period at
             // the state it just evaluated, so this saves one evaluation per period.
-            if self.wheels.iter().all(|w| w.motor.outputs_ignore_voltage()) {
+            if self.wheels.iter().all(|w| w.motor.hints().outputs_ignore_voltage) {
                 self.update_actuator_rows();
             } else {
                 self.last.valid = false;

@@ -29,7 +29,7 @@ impl OdeSystem for Rover {
         };
         let (start, end) = self.actuator_ranges[k];
         let enters = self.wheels[k].motor.state_enters(j - start);
-        if enters.speed || (enters.current && self.friction.reads_motor_current()) {
+        if enters.speed || (enters.current && self.friction.reads().motor_current) {
             return Ok(false);
         }
         self.evaluate_at(t, x)?;
