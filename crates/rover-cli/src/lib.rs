@@ -8,7 +8,7 @@ mod tyre_cmd;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 use rover_scenarios::registry::Registry;
 use rover_scenarios::{
     BUILTIN_NAMES, FrictionKind, RunOutcome, RunSummary, Scenario, ScenarioError, load, locate, results_name,
@@ -53,8 +53,9 @@ enum Command {
     Run {
         /// Built-in scenario name or path to a .toml file.
         scenario: String,
-        /// Friction model(s) to run.
-        #[arg(long, value_enum, default_value_t = FrictionChoice::Both)]
+        /// Friction model(s) to run: slip, torque, both, all (both and every registered
+        /// model) or a registered model's name.
+        #[arg(long, default_value = "both", value_parser = friction_choice)]
         friction: FrictionChoice,
         /// Output directory.
         #[arg(long, default_value = "out")]
@@ -101,30 +102,43 @@ enum Command {
     },
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum FrictionChoice {
-    Slip,
-    Torque,
-    Both,
+/// `--friction`: `slip`, `torque`, `both` (those two), `all` (those and every registered
+/// model) or a registered model's name.
+#[derive(Clone, Debug)]
+struct FrictionChoice {
+    name: String,
+    kinds: Vec<FrictionKind>,
 }
 
 impl FrictionChoice {
     /// The name on the command line.
-    fn name(self) -> &'static str {
-        match self {
-            Self::Slip => "slip",
-            Self::Torque => "torque",
-            Self::Both => "both",
-        }
+    fn name(&self) -> &str {
+        &self.name
     }
 
-    fn kinds(self) -> &'static [FrictionKind] {
-        match self {
-            Self::Slip => &[FrictionKind::Slip],
-            Self::Torque => &[FrictionKind::Torque],
-            Self::Both => &FrictionKind::BOTH,
-        }
+    fn kinds(&self) -> &[FrictionKind] {
+        &self.kinds
     }
+}
+
+/// Parses `--friction` (the registry is installed before the arguments are parsed).
+fn friction_choice(name: &str) -> Result<FrictionChoice, String> {
+    let kinds = match name {
+        "both" => FrictionKind::BOTH.to_vec(),
+        "all" => FrictionKind::names().iter().filter_map(|n| FrictionKind::from_name(n)).collect(),
+        one => match FrictionKind::from_name(one) {
+            Some(kind) => vec![kind],
+            None => {
+                let registered = rover_scenarios::registry::current().friction_names();
+                let registered =
+                    if registered.is_empty() { "none is registered".to_owned() } else { registered.join(", ") };
+                return Err(format!(
+                    "unknown model; give slip, torque, both, all or a registered model ({registered})"
+                ));
+            }
+        },
+    };
+    Ok(FrictionChoice { name: name.to_owned(), kinds })
 }
 
 /// The `rover` command with the built-in models and those of `registry`: a lab's own
@@ -448,13 +462,18 @@ fn compare(argument: &str, friction: &str, tyre: &str, out: &std::path::Path, fo
     };
     let mut kinds = Vec::new();
     for name in friction.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        match FrictionKind::BOTH.iter().find(|k| k.name() == name) {
-            Some(&kind) => kinds.push(kind),
-            None => return bad(format!("--friction: unknown model `{name}`; the models are: slip, torque")),
+        match FrictionKind::from_name(name) {
+            Some(kind) => kinds.push(kind),
+            None => {
+                return bad(format!(
+                    "--friction: unknown model `{name}`; the models are: {}",
+                    FrictionKind::names().join(", ")
+                ));
+            }
         }
     }
     if kinds.is_empty() {
-        return bad("--friction: give at least one of slip, torque".into());
+        return bad(format!("--friction: give at least one of {}", FrictionKind::names().join(", ")));
     }
     let mut tyres = Vec::new();
     for label in tyre.split(',').map(str::trim).filter(|n| !n.is_empty()) {
@@ -516,5 +535,6 @@ fn comparison_label(row: &rover_report::Comparison) -> String {
     match row.friction {
         FrictionKind::Torque => "torque model".to_string(),
         FrictionKind::Slip => format!("slip model, {}", row.tyre),
+        FrictionKind::Registered(name) => format!("{name}, {}", row.tyre),
     }
 }

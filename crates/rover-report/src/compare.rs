@@ -82,11 +82,11 @@ pub fn run_compare(
     Ok(rows)
 }
 
-/// The legend label of a run: the model, and for the slip model the tyre when
-/// tyres are compared. The torque model has no tyre, so it is just "torque model".
+/// The legend label of a run: the model, and for the slip model (or a registered one) the
+/// tyre when tyres are compared. The torque model has no tyre, so it is just "torque model".
 fn run_label(kind: FrictionKind, tyre: &str, tyres_compared: bool) -> String {
     match kind {
-        FrictionKind::Slip if tyres_compared => format!("{}, {tyre}", model_label(kind)),
+        FrictionKind::Slip | FrictionKind::Registered(_) if tyres_compared => format!("{}, {tyre}", model_label(kind)),
         _ => model_label(kind).to_string(),
     }
 }
@@ -104,7 +104,7 @@ const TYRE_STYLES: [(Mark, u32); 4] = [(Mark::Line, 5), (Mark::Dashed, 3), (Mark
 /// The look of the `index`-th slip-model run, or the torque model's.
 fn run_series(kind: FrictionKind, index: usize, name: &str, xs: &[f64], ys: &[f64]) -> Series {
     match kind {
-        FrictionKind::Torque => model_series(kind, name, xs, ys),
+        FrictionKind::Torque | FrictionKind::Registered(_) => model_series(kind, name, xs, ys),
         FrictionKind::Slip => {
             let (mark, width) = TYRE_STYLES[index % TYRE_STYLES.len()];
             Series::new(name, xs, ys, mark).color(TYRE_COLOURS[index % TYRE_COLOURS.len()]).width(width)
@@ -150,7 +150,7 @@ fn mission_ranges(waypoints: &[(f64, f64)], radius: f64, slip_paths: &[&Recordin
 fn figures(scenario: &Scenario, runs: &[(FrictionKind, String, Recording)]) -> (Figure, Figure) {
     let (waypoints, radius) = waypoints_of(scenario);
     let slip_paths: Vec<&Recording> =
-        runs.iter().filter(|(kind, _, _)| *kind == FrictionKind::Slip).map(|(_, _, r)| r).collect();
+        runs.iter().filter(|(kind, _, _)| *kind != FrictionKind::Torque).map(|(_, _, r)| r).collect();
     let mut paths = Panel::new().title("Path").x_label("east (m)").y_label("north (m)").equal_aspect(true);
     if let Some([east, north]) = mission_ranges(&waypoints, radius, &slip_paths) {
         paths = paths.x_range(east.0, east.1).y_range(north.0, north.1);

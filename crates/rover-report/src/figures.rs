@@ -23,15 +23,17 @@ pub fn model_label(kind: FrictionKind) -> &'static str {
     match kind {
         FrictionKind::Slip => "slip model",
         FrictionKind::Torque => "torque model",
+        FrictionKind::Registered(name) => name,
     }
 }
 
 /// A series of `kind`'s results, in the model's colour and line style (solid for
-/// the slip model, dashed for the torque model).
+/// the slip model, dashed for the torque model, dash-dotted green for a registered one).
 pub fn model_series(kind: FrictionKind, name: impl Into<String>, xs: &[f64], ys: &[f64]) -> Series {
     match kind {
         FrictionKind::Slip => Series::line(name, xs, ys).color(SLIP_COLOUR),
         FrictionKind::Torque => Series::dashed(name, xs, ys).color(TORQUE_COLOUR),
+        FrictionKind::Registered(_) => Series::new(name, xs, ys, rover_plot::Mark::DashDot).color(PALETTE[2]),
     }
 }
 

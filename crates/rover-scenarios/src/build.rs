@@ -8,43 +8,13 @@ use rover_friction::tyre::TyreModel;
 use rover_friction::{Friction, SlipFriction, SlipWheel, TorqueFriction, TorqueWheel, WheelGeometry};
 use rover_gnc::validate_waypoints;
 use rover_sim::{RoverBuilder, Simulation};
-use serde::{Deserialize, Serialize};
 
 use crate::config::{InputConfig, Scenario};
 use crate::controller::{AutopilotController, Controller};
 use crate::error::at;
+pub use crate::friction_kind::FrictionKind;
 use crate::tyre_config::TyreConfig;
 use crate::{ScenarioError, VoltageSchedule};
-
-/// Which friction model a run uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FrictionKind {
-    /// The paper's slip model.
-    Slip,
-    /// The torque-model baseline.
-    Torque,
-}
-
-impl FrictionKind {
-    /// Both models, slip first.
-    pub const BOTH: [Self; 2] = [Self::Slip, Self::Torque];
-
-    /// Identifier as used on the command line and in output paths.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Slip => "slip",
-            Self::Torque => "torque",
-        }
-    }
-}
-
-impl std::fmt::Display for FrictionKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// A scenario checked and built for one friction model.
 #[derive(Debug)]
@@ -113,21 +83,11 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     rover_config.torque.validate().map_err(|e| at("rover.torque", e))?;
     let friction: Box<dyn Friction> = match kind {
         FrictionKind::Slip => {
-            // Wheels with the same tyre share one instance, which the slip model then
-            // evaluates for all of them at once.
-            let mut tyres: Vec<(&TyreConfig, Arc<dyn TyreModel>)> = Vec::new();
-            let mut wheels = Vec::with_capacity(geometries.len());
-            for (k, (w, &geometry)) in rover_config.wheels.iter().zip(&geometries).enumerate() {
-                let tyre = match tyres.iter().find(|(config, _)| **config == w.tyre) {
-                    Some((_, tyre)) => Arc::clone(tyre),
-                    None => {
-                        let tyre = w.tyre.build(&format!("rover.wheels[{k}].tyre"))?;
-                        tyres.push((&w.tyre, Arc::clone(&tyre)));
-                        tyre
-                    }
-                };
-                wheels.push(SlipWheel { geometry, tyre });
-            }
+            let wheels = geometries
+                .iter()
+                .zip(wheel_tyres(rover_config)?)
+                .map(|(&geometry, tyre)| SlipWheel { geometry, tyre })
+                .collect();
             Box::new(SlipFriction::new(wheels, slip_params).map_err(|e| at("rover", e))?)
         }
         FrictionKind::Torque => {
@@ -145,7 +105,15 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
             }
             Box::new(TorqueFriction::new(wheels, rover_config.torque).map_err(|e| at("rover.torque", e))?)
         }
+        FrictionKind::Registered(name) => registered_friction(name, rover_config, &geometries, environment.gravity)?,
     };
+    // Every registered model's table is checked, whichever model runs, so a file is valid or
+    // not as a whole.
+    for name in rover_config.friction.keys() {
+        if kind.name() != name {
+            registered_friction(name, rover_config, &geometries, environment.gravity)?;
+        }
+    }
     let rover = builder.friction(friction).build().map_err(|e| at("rover", e))?;
 
     // Both integrators are validated, whichever model runs, so a file is valid or not as a whole.
@@ -153,8 +121,9 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
         scenario.simulation.slip_integrator.build().map_err(|e| at("simulation.slip_integrator", e))?;
     let torque_integrator =
         scenario.simulation.torque_integrator.build().map_err(|e| at("simulation.torque_integrator", e))?;
+    // A registered model gets the slip model's integrator: stiff-safe by default.
     let integrator = match kind {
-        FrictionKind::Slip => slip_integrator,
+        FrictionKind::Slip | FrictionKind::Registered(_) => slip_integrator,
         FrictionKind::Torque => torque_integrator,
     };
 
@@ -194,6 +163,57 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     let mut simulation = Simulation::new(rover, integrator, period).map_err(|e| at("simulation", e))?;
     simulation.set_pose(start.x, start.y, start.heading_deg.to_radians());
     Ok(Prepared { simulation, controller, steps })
+}
+
+/// The registered friction model `name`, built from the file's `[rover.friction.NAME]`
+/// (its defaults without one) for this rover.
+fn registered_friction(
+    name: &str,
+    rover: &crate::config::RoverConfig,
+    geometries: &[WheelGeometry],
+    gravity: f64,
+) -> Result<Box<dyn Friction>, ScenarioError> {
+    let path = format!("rover.friction.{name}");
+    let registry = crate::registry::current();
+    let Some(registered) = registry.friction_model(name) else {
+        return Err(ScenarioError::Invalid {
+            path,
+            message: format!(
+                "no friction model {name:?} is registered in this program (registered: {})",
+                crate::FrictionKind::names()[2..].join(", ")
+            ),
+        });
+    };
+    let tyres = wheel_tyres(rover)?;
+    let context = crate::registry::FrictionContext {
+        wheels: geometries,
+        tyres: &tyres,
+        mass: rover.mass,
+        cog_height: rover.cog_height,
+        gravity,
+    };
+    let empty = toml::Table::new();
+    let params = rover.friction.get(name).unwrap_or(&empty);
+    crate::registry::build_registered(&path, params, |p| (registered.build)(p, &context))
+}
+
+/// Each wheel's tyre, built; wheels with the same tyre share one instance, which the slip
+/// model then evaluates for all of them at once.
+fn wheel_tyres(rover: &crate::config::RoverConfig) -> Result<Vec<Arc<dyn TyreModel>>, ScenarioError> {
+    let mut built: Vec<(&TyreConfig, Arc<dyn TyreModel>)> = Vec::new();
+    let mut tyres = Vec::with_capacity(rover.wheels.len());
+    for (k, w) in rover.wheels.iter().enumerate() {
+        let tyre = match built.iter().find(|(config, _)| **config == w.tyre) {
+            Some((_, tyre)) => Arc::clone(tyre),
+            None => {
+                let tyre = w.tyre.build(&format!("rover.wheels[{k}].tyre"))?;
+                built.push((&w.tyre, Arc::clone(&tyre)));
+                tyre
+            }
+        };
+        tyres.push(tyre);
+    }
+    Ok(tyres)
 }
 
 /// The number of control periods in `duration`, which must be a whole number of them.

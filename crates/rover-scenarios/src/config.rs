@@ -1,6 +1,8 @@
 //! The scenario file format. Every key is documented in `docs/output.md` and in the
 //! comments of the files under `scenarios/`; unknown keys are rejected.
 
+use std::collections::BTreeMap;
+
 use rover_actuator::DcMotorParams;
 
 use crate::motor_config::MotorConfig;
@@ -111,6 +113,10 @@ pub struct RoverConfig {
     pub slip: SlipModelParams,
     /// Parameters of the torque friction model.
     pub torque: TorqueModelParams,
+    /// Parameters of friction models registered by user code, one table per model name
+    /// (`[rover.friction.NAME]`); a registered model without a table gets its defaults.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub friction: BTreeMap<String, toml::Table>,
     /// The wheels, in the paper's order: 1 front-left, 2 rear-left, 3 front-right, 4 rear-right.
     pub wheels: Vec<WheelConfig>,
 }
@@ -173,6 +179,7 @@ pub fn reference_rover() -> RoverConfig {
         frontal_area: 0.0316,
         slip: SlipModelParams::default(),
         torque: TorqueModelParams::default(),
+        friction: BTreeMap::new(),
         wheels: vec![wheel(0.10, -0.1245), wheel(-0.10, -0.1245), wheel(0.10, 0.1245), wheel(-0.10, 0.1245)],
     }
 }

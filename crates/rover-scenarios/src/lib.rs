@@ -22,6 +22,7 @@ mod builtin;
 mod config;
 mod controller;
 mod error;
+mod friction_kind;
 pub mod fuzz;
 mod input;
 mod input_config;

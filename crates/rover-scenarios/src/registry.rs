@@ -1,5 +1,5 @@
 //! Models that scenario files can name without a change to the library: a [`Registry`] of
-//! tyre models, actuators, terrains and controllers by name, extended by user code and installed for the
+//! tyre models, friction models, actuators, terrains and controllers by name, extended by user code and installed for the
 //! process ([`Registry::install`]), so that every path that reads or builds a scenario
 //! (`rover run`, sweeps, `rover compare`, the Python package) resolves the same names.
 //!
@@ -33,7 +33,7 @@ use std::sync::{Arc, OnceLock, PoisonError, RwLock};
 
 use rover_actuator::Actuator;
 use rover_dynamics::Terrain;
-use rover_friction::TyreModel;
+use rover_friction::{Friction, TyreModel, WheelGeometry};
 use rover_sim::Rover;
 use toml::{Table, Value};
 
@@ -144,6 +144,40 @@ impl<'a> Params<'a> {
 /// Builds a registered tyre model from the parameters a file gives it.
 pub type TyreFactory = dyn Fn(&Params<'_>) -> Result<Box<dyn TyreModel>, ParamError> + Send + Sync;
 
+/// What a friction-model factory knows of the rover it is built for.
+#[derive(Debug, Clone, Copy)]
+pub struct FrictionContext<'a> {
+    /// The wheels' positions and radii, in the rover's order.
+    pub wheels: &'a [WheelGeometry],
+    /// Each wheel's tyre as the file gives it, built (wheels with the same tyre share one).
+    pub tyres: &'a [Arc<dyn TyreModel>],
+    /// The rover's mass (kg) and the height of its centre of gravity (m).
+    pub mass: f64,
+    /// Height of the centre of gravity above the ground (m).
+    pub cog_height: f64,
+    /// Gravitational acceleration (m/s^2).
+    pub gravity: f64,
+}
+
+/// Builds a registered friction model from the parameters a file gives it.
+pub type FrictionFactory =
+    dyn Fn(&Params<'_>, &FrictionContext<'_>) -> Result<Box<dyn Friction>, ParamError> + Send + Sync;
+
+/// A registered friction model: its name, interned for [`crate::FrictionKind`], and factory.
+#[derive(Clone)]
+pub struct RegisteredFriction {
+    /// The name, for the life of the process.
+    pub name: &'static str,
+    /// The factory.
+    pub build: Arc<FrictionFactory>,
+}
+
+impl fmt::Debug for RegisteredFriction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("RegisteredFriction").field("name", &self.name).finish_non_exhaustive()
+    }
+}
+
 /// Builds a registered wheel actuator from the parameters a file gives it.
 pub type ActuatorFactory = dyn Fn(&Params<'_>) -> Result<Box<dyn Actuator>, ParamError> + Send + Sync;
 
@@ -182,6 +216,7 @@ impl fmt::Debug for RegisteredTyre {
 #[derive(Clone, Default)]
 pub struct Registry {
     tyres: BTreeMap<String, RegisteredTyre>,
+    frictions: BTreeMap<String, RegisteredFriction>,
     actuators: BTreeMap<String, Arc<ActuatorFactory>>,
     terrains: BTreeMap<String, Arc<TerrainFactory>>,
     controllers: BTreeMap<String, Arc<ControllerFactory>>,
@@ -191,6 +226,7 @@ impl fmt::Debug for Registry {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Registry")
             .field("tyres", &self.tyres.keys().collect::<Vec<_>>())
+            .field("frictions", &self.frictions.keys().collect::<Vec<_>>())
             .field("actuators", &self.actuators.keys().collect::<Vec<_>>())
             .field("terrains", &self.terrains.keys().collect::<Vec<_>>())
             .field("controllers", &self.controllers.keys().collect::<Vec<_>>())
@@ -215,6 +251,21 @@ impl Registry {
         build: impl Fn(&Params<'_>) -> Result<Box<dyn TyreModel>, ParamError> + Send + Sync + 'static,
     ) -> Self {
         self.tyres.insert(name.into(), RegisteredTyre { summary: summary.into(), build: Arc::new(build) });
+        self
+    }
+
+    /// Registers the friction model `name`: `rover run FILE --friction NAME` (and `rover
+    /// compare --friction`) run it, with the keys of the file's `[rover.friction.NAME]`.
+    #[must_use]
+    pub fn friction(
+        mut self,
+        name: &str,
+        build: impl Fn(&Params<'_>, &FrictionContext<'_>) -> Result<Box<dyn Friction>, ParamError> + Send + Sync + 'static,
+    ) -> Self {
+        // Interned once per registration, so that `FrictionKind` stays `Copy`: a few bytes
+        // for the life of the process.
+        let interned: &'static str = Box::leak(name.to_owned().into_boxed_str());
+        self.frictions.insert(name.into(), RegisteredFriction { name: interned, build: Arc::new(build) });
         self
     }
 
@@ -269,6 +320,9 @@ impl Registry {
                 "the tyre model name {name:?} is built in"
             );
         }
+        for name in self.frictions.keys() {
+            assert!(!BUILTIN_FRICTIONS.contains(&name.as_str()), "the friction model name {name:?} is built in");
+        }
         for name in self.terrains.keys() {
             assert!(!BUILTIN_TERRAINS.contains(&name.as_str()), "the terrain kind {name:?} is built in");
         }
@@ -277,6 +331,7 @@ impl Registry {
         }
         let mut installed = installed().write().unwrap_or_else(PoisonError::into_inner);
         installed.tyres.extend(self.tyres);
+        installed.frictions.extend(self.frictions);
         installed.actuators.extend(self.actuators);
         installed.terrains.extend(self.terrains);
         installed.controllers.extend(self.controllers);
@@ -286,6 +341,24 @@ impl Registry {
     #[must_use]
     pub fn tyre_model(&self, name: &str) -> Option<&RegisteredTyre> {
         self.tyres.get(name)
+    }
+
+    /// The registered friction model `name`.
+    #[must_use]
+    pub fn friction_model(&self, name: &str) -> Option<&RegisteredFriction> {
+        self.frictions.get(name)
+    }
+
+    /// The run kind of the registered friction model `name`.
+    #[must_use]
+    pub fn friction_kind(&self, name: &str) -> Option<crate::FrictionKind> {
+        self.frictions.get(name).map(|f| crate::FrictionKind::Registered(f.name))
+    }
+
+    /// The registered friction models' names, in order.
+    #[must_use]
+    pub fn friction_names(&self) -> Vec<String> {
+        self.frictions.keys().cloned().collect()
     }
 
     /// The registered actuator `name`.
@@ -333,6 +406,9 @@ impl Registry {
 
 /// The input kinds a scenario file has built in.
 pub const BUILTIN_INPUTS: [&str; 2] = ["voltage-schedule", "autopilot"];
+
+/// The friction-model names the command line has built in (`both` and `all` name sets).
+pub const BUILTIN_FRICTIONS: [&str; 4] = ["slip", "torque", "both", "all"];
 
 /// The terrain kinds a scenario file has built in.
 pub const BUILTIN_TERRAINS: [&str; 3] = ["flat", "inclined-plane", "height-map"];

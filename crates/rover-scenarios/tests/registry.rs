@@ -3,7 +3,7 @@
 
 use rover_actuator::{DcMotor, DcMotorParams};
 use rover_dynamics::InclinedPlane;
-use rover_friction::{TyreConditions, TyreModel};
+use rover_friction::{SlipFriction, SlipModelParams, SlipWheel, TyreConditions, TyreModel};
 use rover_scenarios::registry::{ParamError, Registry};
 use rover_scenarios::{
     ControlStatus, Controller, Discard, FrictionKind, InputConfig, MotorConfig, ScenarioError, TerrainConfig,
@@ -73,6 +73,19 @@ fn install() {
             let motor = DcMotor::new(DcMotorParams { supply_limit, ..DcMotorParams::LYNXMOTION })
                 .map_err(|e| ParamError::new("supply_limit", e.to_string()))?;
             Ok(Box::new(motor) as Box<dyn rover_actuator::Actuator>)
+        })
+        // The paper's slip model under another name, with k_y its one key.
+        .friction("slip-again", |p, context| {
+            let k_y = p.number_in("k_y", 0.9, "in (0, 1]", |v| v > 0.0 && v <= 1.0)?;
+            let params = SlipModelParams { k_y, cog_height: context.cog_height, ..SlipModelParams::default() };
+            let wheels = context
+                .wheels
+                .iter()
+                .zip(context.tyres)
+                .map(|(&geometry, tyre)| SlipWheel { geometry, tyre: std::sync::Arc::clone(tyre) })
+                .collect();
+            let model = SlipFriction::new(wheels, params).map_err(|e| ParamError::new("k_y", e.to_string()))?;
+            Ok(Box::new(model) as Box<dyn rover_friction::Friction>)
         })
         .controller("hold-voltage", |p, context| {
             let limit = 12.0;
@@ -261,6 +274,55 @@ fn a_registered_actuators_bad_parameters_are_named_with_their_full_path() {
         "resistance = \"x\"\ninductance = 0.0\ntorque_constant = 0.1\nback_emf_constant = 0.1\ninertia = 1e-4\nviscous_friction = 0.0\nwheel_friction = 0.0\nsupply_limit = 12.0",
     );
     assert!(builtin_key.contains("rover.wheels[0].motor.resistance: invalid type"), "{builtin_key}");
+}
+
+#[test]
+fn a_registered_friction_model_runs_exactly_as_the_builtin_it_reimplements() {
+    install();
+    let kind = FrictionKind::from_name("slip-again").unwrap();
+    assert_eq!(kind.name(), "slip-again");
+    assert!(FrictionKind::names().contains(&"slip-again".to_string()));
+    for name in ["serpentine-2d", "straight-line"] {
+        let scenario = builtin(name).unwrap();
+        let a = run(&scenario, kind, &mut Discard).unwrap();
+        let b = run(&scenario, FrictionKind::Slip, &mut Discard).unwrap();
+        assert_eq!(a.final_state, b.final_state, "{name}");
+        assert_eq!(a.supply_energy_j.to_bits(), b.supply_energy_j.to_bits(), "{name}");
+        assert_eq!(a.friction, "slip-again");
+    }
+    // Its keys come from `[rover.friction.NAME]`, written back only when given.
+    let mut text = to_toml(&builtin("straight-line").unwrap()).unwrap();
+    assert!(!text.contains("[rover.friction"));
+    text.push_str("\n[rover.friction.slip-again]\nk_y = 1.0\n");
+    let scenario = from_toml(&text, "isotropic.toml").unwrap();
+    assert_eq!(from_toml(&to_toml(&scenario).unwrap(), "again").unwrap(), scenario);
+    let isotropic = run(&scenario, kind, &mut Discard).unwrap();
+    assert!(isotropic.completed);
+}
+
+#[test]
+fn a_registered_friction_models_bad_parameters_are_named_with_their_full_path() {
+    install();
+    let kind = FrictionKind::from_name("slip-again").unwrap();
+    let base = to_toml(&builtin("straight-line").unwrap()).unwrap();
+    let error = |table: &str, kind: FrictionKind| {
+        let scenario = from_toml(&format!("{base}\n{table}"), "bad.toml").unwrap();
+        rover_scenarios::prepare(&scenario, kind).err().unwrap().to_string()
+    };
+    let range = error("[rover.friction.slip-again]\nk_y = 2.0", kind);
+    assert!(range.contains("rover.friction.slip-again.k_y") && range.contains("in (0, 1], got 2"), "{range}");
+    // Checked whichever model runs: a file is valid or not as a whole.
+    let other = error("[rover.friction.slip-again]\nky = 0.5", FrictionKind::Torque);
+    assert!(other.contains("rover.friction.slip-again.ky") && other.contains("reads k_y"), "{other}");
+    let unknown = error("[rover.friction.slip-agian]\nk_y = 0.5", FrictionKind::Slip);
+    assert!(unknown.contains("rover.friction.slip-agian") && unknown.contains("registered: slip-again"), "{unknown}");
+    assert_eq!(FrictionKind::from_name("slip-agian"), None);
+}
+
+#[test]
+#[should_panic(expected = "built in")]
+fn a_builtin_friction_name_cannot_be_registered() {
+    Registry::new().friction("all", |_, _| Err(ParamError::new("x", "never built"))).install();
 }
 
 #[test]

@@ -1,6 +1,6 @@
-//! A lab's own `rover` command: a tyre model, a terrain and a controller written here,
-//! registered by name, named in a scenario file and run by `rover run`, the slope sweep
-//! and `rover compare`, with no change to the library.
+//! A lab's own `rover` command: a tyre model, a terrain, a controller and a friction model
+//! written or configured here, registered by name, named in a scenario file and run by
+//! `rover run`, the slope sweep and `rover compare`, with no change to the library.
 //!
 //! - **`measured-curve`**, a tyre model: the friction coefficient tabulated against the
 //!   slip, as a single-wheel testbed measures it, interpolated linearly and odd in the slip
@@ -10,9 +10,12 @@
 //!   direction `crest_normal_deg` (Curiosity's drivers met them in Gale crater).
 //! - **`speed-hold`**, a controller: PI control of the surge speed and PD control of the
 //!   start heading, finished when the rover has gone `distance` along it.
+//! - **`isotropic-slip`**, a friction model: the paper's slip model without its lateral
+//!   attenuation (`k_y = 1` unless `[rover.friction.isotropic-slip]` says otherwise), for
+//!   the question whether the guidance copes when sideways grip is as strong as forward.
 //!
 //! A lab's binary is the `main` below without the demonstration: `Registry::new()`, the
-//! three registrations, `rover_cli::main_with(registry)`.
+//! four registrations, `rover_cli::main_with(registry)`.
 //!
 //! ```sh
 //! cargo run --release -p example-lab-rover [-- OUT_DIR]
@@ -23,9 +26,9 @@ use std::process::ExitCode;
 use anyhow::ensure;
 use nalgebra::Vector3;
 use rover_dynamics::Terrain;
-use rover_friction::{TyreConditions, TyreModel};
+use rover_friction::{Friction, SlipFriction, SlipModelParams, SlipWheel, TyreConditions, TyreModel};
 use rover_scenarios::registry::toml::{Table, Value};
-use rover_scenarios::registry::{ControllerContext, ParamError, Params, Registry};
+use rover_scenarios::registry::{ControllerContext, FrictionContext, ParamError, Params, Registry};
 use rover_scenarios::{ControlStatus, Controller, InputConfig, Progress, SweepConfig, TerrainConfig, TyreConfig};
 use rover_sim::Simulation;
 use rover_sim::rover::index;
@@ -211,6 +214,19 @@ impl Controller for SpeedHold {
     }
 }
 
+/// The paper's slip model on the file's tyres with the lateral attenuation `k_y` (default 1).
+fn isotropic_slip(p: &Params<'_>, context: &FrictionContext<'_>) -> Result<Box<dyn Friction>, ParamError> {
+    let k_y = p.number_in("k_y", 1.0, "in (0, 1]", |v| v > 0.0 && v <= 1.0)?;
+    let params = SlipModelParams { k_y, cog_height: context.cog_height, ..SlipModelParams::default() };
+    let wheels = context
+        .wheels
+        .iter()
+        .zip(context.tyres)
+        .map(|(&geometry, tyre)| SlipWheel { geometry, tyre: std::sync::Arc::clone(tyre) })
+        .collect();
+    Ok(Box::new(SlipFriction::new(wheels, params).map_err(|e| ParamError::new("k_y", e.to_string()))?))
+}
+
 /// The lab's registry: what its `rover` knows beside the built-ins.
 fn registry() -> Registry {
     Registry::new()
@@ -219,6 +235,7 @@ fn registry() -> Registry {
         })
         .terrain("ripples", |p| Ok(Box::new(Ripples::from_params(p)?)))
         .controller("speed-hold", |p, context| Ok(Box::new(SpeedHold::from_params(p, context)?)))
+        .friction("isotropic-slip", isotropic_slip)
 }
 
 fn table(entries: &[(&str, Value)]) -> Table {
@@ -234,7 +251,8 @@ fn main() -> anyhow::Result<()> {
     // crossing ripples under the speed-hold controller.
     let mut scenario = rover_scenarios::builtin("straight-line")?;
     scenario.name = "ripple-traverse".into();
-    scenario.description = "8 m across 2 cm sand ripples at 0.5 m/s on tabulated tyres".into();
+    scenario.description =
+        "8 m across 5 cm sand ripples, 45 degrees to their crests, at 0.5 m/s on tabulated tyres".into();
     scenario.duration = 60.0;
     let curve = table(&[
         ("slips", Value::Array(DEFAULT_SLIPS.iter().map(|&s| s.into()).collect())),
@@ -245,7 +263,7 @@ fn main() -> anyhow::Result<()> {
     }
     scenario.environment.terrain = TerrainConfig::Registered {
         kind: "ripples".into(),
-        params: table(&[("amplitude", 0.02.into()), ("wavelength", 1.0.into()), ("crest_normal_deg", 0.0.into())]),
+        params: table(&[("amplitude", 0.05.into()), ("wavelength", 1.0.into()), ("crest_normal_deg", 45.0.into())]),
     };
     scenario.input = InputConfig::Registered {
         kind: "speed-hold".into(),
@@ -280,7 +298,19 @@ fn main() -> anyhow::Result<()> {
     let energy: Vec<f64> = table.lines().skip(1).filter_map(|row| row.split(',').nth(9)?.parse().ok()).collect();
     ensure!(energy.len() == 3 && energy.windows(2).all(|w| w[1] > w[0]), "energy against slope: {energy:?}");
     println!("supply energy at 0, 10, 20 degrees: {energy:.1?} J");
-    rover(&["compare", &traverse, "--tyre", "measured-curve,pacejka-paper", "--out", &results, "--force", "--quiet"])?;
+    rover(&[
+        "compare",
+        &traverse,
+        "--friction",
+        "slip,torque,isotropic-slip",
+        "--tyre",
+        "measured-curve,pacejka-paper",
+        "--out",
+        &results,
+        "--force",
+        "--quiet",
+    ])?;
+    print!("{}", std::fs::read_to_string(out.join("results/compare/ripple-traverse/compare.md"))?);
     println!("wrote {results}/compare/ripple-traverse/");
     Ok(())
 }
