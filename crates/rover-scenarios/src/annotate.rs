@@ -186,6 +186,12 @@ fn lookup(table: &[(&str, &'static str)], key: &str) -> Option<&'static str> {
     table.iter().find(|(k, _)| *k == key).map(|(_, doc)| *doc)
 }
 
+/// Every documented key's path (array indices dropped: `rover.wheels.radius`), for the
+/// tests that walk the schema: each must be reachable in some scenario they read.
+pub fn documented_keys() -> impl Iterator<Item = &'static str> {
+    KEYS.iter().map(|(key, _)| *key)
+}
+
 /// The key path of every documented key and table, for the completeness test.
 #[must_use]
 pub fn undocumented_keys(text: &str) -> Vec<String> {

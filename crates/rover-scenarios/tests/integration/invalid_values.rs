@@ -3,7 +3,9 @@
 //! key path, its allowed range and the value given.
 //!
 //! The scenarios are the built-ins and variants that between them hold every key a file
-//! can have (`common::coverage_scenarios`). Each is printed as TOML and walked: every
+//! can have (`common::coverage_scenarios`; `the_walk_reaches_every_key_the_schema_documents`
+//! checks them against the schema's documented keys, `annotate::documented_keys`, so that
+//! the numbers tested are generated from the schema, not listed by hand). Each is printed as TOML and walked: every
 //! number (floats and integers, in tables, arrays and arrays of tables) is set to NaN,
 //! +inf and -inf in turn and, where `rover show` documents a range for the key (`> 0`,
 //! `>= 0`, `>= 1`, `in (0, 1)`, `in (0, 1]`, `strictly between A and B`), to the range's
@@ -263,6 +265,34 @@ fn every_number_of_every_file_rejects_nan_infinities_and_its_range_edges_naming_
     }
     assert!(LEAVES.len() > 1000, "{} numbers", LEAVES.len());
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+}
+
+/// Every key path of `value` with indices dropped (`rover.wheels.radius`).
+fn key_paths(value: &Value, prefix: &str, out: &mut std::collections::BTreeSet<String>) {
+    match value {
+        Value::Table(table) => {
+            for (key, v) in table {
+                let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+                out.insert(path.clone());
+                key_paths(v, &path, out);
+            }
+        }
+        Value::Array(array) => array.iter().for_each(|v| key_paths(v, prefix, out)),
+        _ => {}
+    }
+}
+
+#[test]
+fn the_walk_reaches_every_key_the_schema_documents() {
+    // The schema's documentation (`rover show`'s comments) lists every key a file can have;
+    // the scenarios walked above must hold each of them, so a key added to the schema is
+    // made invalid here without a line of this test changing.
+    let mut reached = std::collections::BTreeSet::new();
+    for (_, doc) in DOCUMENTS.iter() {
+        key_paths(&Value::Table(doc.clone()), "", &mut reached);
+    }
+    let missing: Vec<&str> = annotate::documented_keys().filter(|key| !reached.contains(*key)).collect();
+    assert!(missing.is_empty(), "documented keys no walked scenario holds: {missing:?}");
 }
 
 #[test]
