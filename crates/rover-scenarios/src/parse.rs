@@ -3,23 +3,22 @@
 //! 105, column 14)`.
 //!
 //! `serde_path_to_error` follows the path down to the value that failed, except inside
-//! internally tagged enums (`input`, `environment.terrain`, `rover.wheels[k].tyre`, the
-//! integrators, the caster, the guidance law): serde reads such a table whole before it
-//! knows the variant, and errors from that buffer carry no path, so the path stops at the
-//! table. [`refine`] then finds the value inside it by probing: in a copy of the document
-//! it changes one candidate at a time (a value that the message quotes, a table that lacks
-//! the missing key) and deserialises again; the candidate whose change turns the error
-//! into the one it must become is the value at fault. Only failing files pay for this.
+//! tagged tables (`input`, `environment.terrain`, `rover.wheels[k].tyre`, the
+//! integrators, the caster, the guidance law, and the motor, whose table may name a
+//! registered actuator): serde reads such a table whole before it knows the variant, and
+//! errors from that buffer carry no path, so the path stops at the table. `tagged` then
+//! reads the table's tag and its variant's own type through `serde_path_to_error`, which
+//! gives the rest of the path.
 
 use std::fmt::Write as _;
 use std::ops::Range;
 
-use serde::Deserialize as _;
-use serde::de::Unexpected;
 use toml::de::{DeTable, DeValue};
 use toml::{Table, Value};
 
 use crate::Scenario;
+
+mod tagged;
 
 /// One step of a key path: a key of a table or an index into an array.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -67,7 +66,7 @@ pub(crate) fn scenario(text: &str) -> Result<Scenario, String> {
             .collect();
         let error = e.into_inner();
         let message = clean(error.message());
-        let refined = text.parse::<Table>().ok().and_then(|doc| refine(&doc, &path));
+        let refined = text.parse::<Table>().ok().and_then(|doc| tagged::locate(&doc, &path));
         match refined {
             // Inside a buffered table toml's span is the table's; point at the value found.
             Some(found) => {
@@ -221,11 +220,6 @@ fn edit_distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
-/// The error of reading `doc` as a scenario, if any.
-fn error_of(doc: &Table) -> Option<String> {
-    Scenario::deserialize(doc.clone()).err().map(|e| clean(e.message()))
-}
-
 /// The value at `path`.
 fn get<'a>(doc: &'a Table, path: &[Segment]) -> Option<&'a Value> {
     let (first, rest) = path.split_first()?;
@@ -239,181 +233,6 @@ fn get<'a>(doc: &'a Table, path: &[Segment]) -> Option<&'a Value> {
         };
     }
     Some(value)
-}
-
-/// The value at `path`, to change.
-fn get_mut<'a>(doc: &'a mut Table, path: &[Segment]) -> Option<&'a mut Value> {
-    let (first, rest) = path.split_first()?;
-    let Segment::Key(key) = first else { return None };
-    let mut value = doc.get_mut(key)?;
-    for segment in rest {
-        value = match (segment, value) {
-            (Segment::Key(key), Value::Table(table)) => table.get_mut(key)?,
-            (Segment::Index(index), Value::Array(array)) => array.get_mut(*index)?,
-            _ => return None,
-        };
-    }
-    Some(value)
-}
-
-/// The table at `path` (the document itself for the empty path), to change.
-fn table_mut<'a>(doc: &'a mut Table, path: &[Segment]) -> Option<&'a mut Table> {
-    if path.is_empty() {
-        return Some(doc);
-    }
-    match get_mut(doc, path)? {
-        Value::Table(table) => Some(table),
-        _ => None,
-    }
-}
-
-/// `doc` without the value at `path`.
-fn removed(doc: &Table, path: &[Segment]) -> Option<Table> {
-    let mut doc = doc.clone();
-    let (last, parent) = path.split_last()?;
-    match last {
-        Segment::Key(key) => {
-            table_mut(&mut doc, parent)?.remove(key)?;
-        }
-        Segment::Index(index) => match get_mut(&mut doc, parent)? {
-            Value::Array(array) if *index < array.len() => {
-                array.remove(*index);
-            }
-            _ => return None,
-        },
-    }
-    Some(doc)
-}
-
-/// `doc` with the value at `path` replaced by `value`.
-fn replaced(doc: &Table, path: &[Segment], value: Value) -> Option<Table> {
-    let mut doc = doc.clone();
-    *get_mut(&mut doc, path)? = value;
-    Some(doc)
-}
-
-/// Every value below `value` (at `path`), in document order, with its path.
-fn descendants<'a>(value: &'a Value, path: &[Segment], out: &mut Vec<(Vec<Segment>, &'a Value)>) {
-    let child = |segment: Segment, v: &'a Value, out: &mut Vec<(Vec<Segment>, &'a Value)>| {
-        let mut p = path.to_vec();
-        p.push(segment);
-        out.push((p.clone(), v));
-        descendants(v, &p, out);
-    };
-    match value {
-        Value::Table(table) => table.iter().for_each(|(k, v)| child(Segment::Key(k.clone()), v, out)),
-        Value::Array(array) => array.iter().enumerate().for_each(|(i, v)| child(Segment::Index(i), v, out)),
-        _ => {}
-    }
-}
-
-/// How serde quotes a value in "invalid type: ..." messages.
-fn unexpected(value: &Value) -> String {
-    match value {
-        Value::String(s) => Unexpected::Str(s).to_string(),
-        Value::Integer(i) => Unexpected::Signed(*i).to_string(),
-        Value::Float(f) => Unexpected::Float(*f).to_string(),
-        Value::Boolean(b) => Unexpected::Bool(*b).to_string(),
-        Value::Array(_) => Unexpected::Seq.to_string(),
-        Value::Table(_) | Value::Datetime(_) => Unexpected::Map.to_string(),
-    }
-}
-
-/// The text between the first pair of backticks after `prefix`.
-fn quoted<'a>(message: &'a str, prefix: &str) -> Option<&'a str> {
-    message.strip_prefix(prefix)?.split('`').next()
-}
-
-/// The full path of the value that `message` is about, when `path` (where
-/// `serde_path_to_error` stopped) is a table read whole (an internally tagged enum), or
-/// when the message is about a key of it: `None` when `path` is already the value's.
-fn refine(doc: &Table, path: &[Segment]) -> Option<Vec<Segment>> {
-    let root = Value::Table(doc.clone());
-    let node = if path.is_empty() { &root } else { get(doc, path)? };
-    if !matches!(node, Value::Table(_)) {
-        return None;
-    }
-    // The probes compare messages of the same reader (a `toml::Table`).
-    let original = error_of(doc)?;
-    let mut below = Vec::new();
-    descendants(node, path, &mut below);
-    let found = if let Some(key) = quoted(&original, "missing field `") {
-        // The table lacking the key: given the key, it fails otherwise (a wrong type); any
-        // other table without such a field refuses it as unknown or ignores it.
-        let unknown = format!("unknown field `{key}`");
-        std::iter::once(path.to_vec()).chain(below.iter().filter(|(_, v)| v.is_table()).map(|(p, _)| p.clone())).find(
-            |table| {
-                let mut probe = doc.clone();
-                let Some(t) = table_mut(&mut probe, table) else { return false };
-                if t.contains_key(key) {
-                    return false;
-                }
-                t.insert(key.to_string(), Value::String("\u{1}".into()));
-                error_of(&probe).is_none_or(|e| e != original && !e.starts_with(&unknown))
-            },
-        )
-    } else if let Some(key) = quoted(&original, "unknown field `") {
-        let named: Vec<&Vec<Segment>> =
-            below.iter().map(|(p, _)| p).filter(|p| p.last() == Some(&Segment::Key(key.into()))).collect();
-        match named.as_slice() {
-            [only] => Some((*only).clone()),
-            _ => named
-                .into_iter()
-                .find(|p| removed(doc, p).is_some_and(|d| error_of(&d) != Some(original.clone())))
-                .cloned(),
-        }
-    } else if let Some(variant) = quoted(&original, "unknown variant `") {
-        let named: Vec<&Vec<Segment>> =
-            below.iter().filter(|(_, v)| v.as_str() == Some(variant)).map(|(p, _)| p).collect();
-        let changed = format!("unknown variant `{variant}~`");
-        match named.as_slice() {
-            [only] => Some((*only).clone()),
-            _ => named
-                .into_iter()
-                .find(|p| {
-                    replaced(doc, p, Value::String(format!("{variant}~")))
-                        .and_then(|d| error_of(&d))
-                        .is_some_and(|e| e.starts_with(&changed))
-                })
-                .cloned(),
-        }
-    } else {
-        // "invalid type: U, expected E", "invalid value: U, expected E", "invalid length N, expected E":
-        // the candidates are the values that U (or N) describes.
-        let expected_after = |value: &Value| -> Option<String> {
-            let quoted = match (value, original.strip_prefix("invalid length ")) {
-                (Value::Array(a), Some(_)) => a.len().to_string(),
-                (Value::Table(t), Some(_)) => t.len().to_string(),
-                (_, Some(_)) => return None,
-                _ => unexpected(value),
-            };
-            let rest = original
-                .strip_prefix("invalid type: ")
-                .or_else(|| original.strip_prefix("invalid value: "))
-                .or_else(|| original.strip_prefix("invalid length "))?;
-            rest.strip_prefix(quoted.as_str())?.strip_prefix(", expected ").map(str::to_string)
-        };
-        let candidates: Vec<(&Vec<Segment>, String)> =
-            below.iter().filter_map(|(p, v)| expected_after(v).map(|e| (p, e))).collect();
-        match candidates.as_slice() {
-            [(only, _)] => Some((*only).clone()),
-            // A value that fails for the type E fails the same way wherever E is expected: put
-            // something else of a wrong type in each candidate's place and see whose error names it.
-            _ => candidates
-                .into_iter()
-                .find(|(p, expected)| {
-                    let stand_in = if expected.contains("string") {
-                        Value::Array(Vec::new())
-                    } else {
-                        Value::String("\u{1}".into())
-                    };
-                    let must = format!("invalid type: {}, expected {expected}", unexpected(&stand_in));
-                    replaced(doc, p, stand_in).and_then(|d| error_of(&d)).is_some_and(|e| e == must)
-                })
-                .map(|(p, _)| p.clone()),
-        }
-    };
-    found.filter(|p| p.as_slice() != path)
 }
 
 /// Where `path` is in `text`: its key (for `key`) or its value.

@@ -82,7 +82,8 @@ fn replace_nth(text: &str, from: &str, nth: usize, to: &str) -> (String, usize) 
 fn every_reading_error_names_the_full_key_path_and_the_line() {
     // Type errors, missing and unknown keys and variants: in plain tables, in arrays of
     // tables, and inside the tables serde reads whole before it knows their variant (the
-    // tagged `input`, `tyre`, integrators, caster), whose values are found by probing.
+    // tagged `input`, `tyre`, integrators, caster), whose values are found by reading the
+    // tag and then the variant's own type (`parse/tagged.rs`).
     let straight = to_toml(&builtin("straight-line").unwrap()).unwrap();
     let serpentine = to_toml(&builtin("serpentine-2d").unwrap()).unwrap();
     for (text, from, nth, to, expect) in [
@@ -149,6 +150,28 @@ fn every_reading_error_names_the_full_key_path_and_the_line() {
             0,
             "enabled = 1",
             "input.autopilot.heading_filter.enabled: invalid type: integer `1`, expected a boolean",
+        ),
+        // A tag of the wrong type is named by its own path, nested ones too.
+        (
+            &serpentine,
+            "kind = \"autopilot\"",
+            0,
+            "kind = [1]",
+            "input.kind: invalid type: sequence, expected variant identifier",
+        ),
+        (
+            &serpentine,
+            "kind = \"waypoint-los\"",
+            0,
+            "kind = 2",
+            "input.autopilot.guidance.kind: invalid type: integer `2`, expected variant identifier",
+        ),
+        (
+            &serpentine,
+            "kind = \"waypoint-los\"",
+            0,
+            "kind = \"lookahead-los\"\nlookahead = \"far\"",
+            "input.autopilot.guidance.lookahead: invalid type: string \"far\", expected f64",
         ),
         // serde ignores the keys beside a tag that names a variant without fields.
         (
