@@ -89,7 +89,9 @@ impl<const S: usize> ExplicitStepper<S> {
     }
 
     /// Stages 2 to `S` of a step of size `h` from `(t, x)`, the first stage given:
-    /// `k_s = f(t + c_s h, x + sum_j h a_sj k_j)`, zero coefficients skipped.
+    /// `k_s = f(t + c_s h, x + sum_j h a_sj k_j)`, zero coefficients skipped. Inlined, so
+    /// that a constant tableau's zeros are folded away.
+    #[inline(always)]
     pub(crate) fn later_stages(
         &mut self,
         tableau: &Tableau<S>,
@@ -114,19 +116,32 @@ impl<const S: usize> ExplicitStepper<S> {
     }
 
     /// Writes the step's solution from `x` into `out`.
+    #[inline(always)]
     pub(crate) fn solution(&self, tableau: &Tableau<S>, h: f64, x: &[f64], out: &mut [f64]) {
         match tableau.solution {
             Solution::LastStage => out.copy_from_slice(&self.stage[..out.len()]),
+            Solution::Weights { .. } => {
+                out.copy_from_slice(x);
+                self.advance_in_place(tableau, h, out);
+            }
+        }
+    }
+
+    /// Replaces `x` by the step's solution.
+    #[inline(always)]
+    pub(crate) fn advance_in_place(&self, tableau: &Tableau<S>, h: f64, x: &mut [f64]) {
+        match tableau.solution {
+            Solution::LastStage => x.copy_from_slice(&self.stage[..x.len()]),
             Solution::Weights { numerators, denominator } => {
                 let scale = h / denominator;
-                for (i, o) in out.iter_mut().enumerate() {
+                for (i, xi) in x.iter_mut().enumerate() {
                     let mut sum = numerators[0] * self.k[0][i];
                     for (s, &b) in numerators.iter().enumerate().skip(1) {
                         if b != 0.0 {
                             sum += b * self.k[s][i];
                         }
                     }
-                    *o = x[i] + scale * sum;
+                    *xi += scale * sum;
                 }
             }
         }

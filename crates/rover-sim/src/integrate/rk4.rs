@@ -1,5 +1,5 @@
 use super::explicit::{ExplicitStepper, RK4};
-use super::{AdvanceStats, Integrator, OdeSystem, ensure_len};
+use super::{AdvanceStats, Integrator, OdeSystem};
 use crate::SimError;
 
 /// Classical fourth-order Runge-Kutta at a fixed step, as the reference MATLAB model
@@ -9,7 +9,6 @@ use crate::SimError;
 pub struct Rk4 {
     substeps: u32,
     stepper: ExplicitStepper<4>,
-    next: Vec<f64>,
 }
 
 impl Rk4 {
@@ -34,14 +33,12 @@ impl Integrator for Rk4 {
     ) -> Result<AdvanceStats, SimError> {
         let n = system.dim();
         self.stepper.open(n);
-        ensure_len(&mut self.next, n);
         let h = dt / f64::from(self.substeps);
         for step in 0..self.substeps {
             let t0 = t + f64::from(step) * h;
             self.stepper.first_stage(system, t0, x)?;
             self.stepper.later_stages(&RK4, system, t0, h, x)?;
-            self.stepper.solution(&RK4, h, x, &mut self.next);
-            x.copy_from_slice(&self.next);
+            self.stepper.advance_in_place(&RK4, h, x);
         }
         let steps = u64::from(self.substeps);
         Ok(AdvanceStats { steps, rejected: 0, rhs_evals: 4 * steps, jacobians: 0 })
