@@ -101,10 +101,15 @@ const TYRE_COLOURS: [Rgb; 5] = [PALETTE[0], PALETTE[2], PALETTE[3], PALETTE[4], 
 /// distinct looks.
 const TYRE_STYLES: [(Mark, u32); 4] = [(Mark::Line, 5), (Mark::Dashed, 3), (Mark::Dotted, 3), (Mark::DashDot, 2)];
 
-/// The look of the `index`-th slip-model run, or the torque model's.
+/// The look of the `index`-th run of a slip or registered model, or the torque model's.
 fn run_series(kind: FrictionKind, index: usize, name: &str, xs: &[f64], ys: &[f64]) -> Series {
     match kind {
-        FrictionKind::Torque | FrictionKind::Registered(_) => model_series(kind, name, xs, ys),
+        FrictionKind::Torque => model_series(kind, name, xs, ys),
+        // Registered models dash-dotted, a colour per run (their tyres), never the torque
+        // model's vermillion nor the slip model's first blue.
+        FrictionKind::Registered(_) => {
+            Series::new(name, xs, ys, Mark::DashDot).color(TYRE_COLOURS[1 + index % (TYRE_COLOURS.len() - 1)]).width(2)
+        }
         FrictionKind::Slip => {
             let (mark, width) = TYRE_STYLES[index % TYRE_STYLES.len()];
             Series::new(name, xs, ys, mark).color(TYRE_COLOURS[index % TYRE_COLOURS.len()]).width(width)
@@ -157,12 +162,20 @@ fn figures(scenario: &Scenario, runs: &[(FrictionKind, String, Recording)]) -> (
     }
     let mut speeds =
         Panel::new().title("Speed").x_label("t (s)").y_label("speed sqrt(u^2 + v^2) (m/s)").legend(Legend::Best);
-    let mut slip_index = 0;
+    // Runs are styled by their place among the runs of their kind of model.
+    let (mut slip_index, mut registered_index) = (0, 0);
     for (kind, label, recording) in runs {
-        let index = slip_index;
-        if *kind == FrictionKind::Slip {
-            slip_index += 1;
-        }
+        let index = match kind {
+            FrictionKind::Slip => {
+                slip_index += 1;
+                slip_index - 1
+            }
+            FrictionKind::Registered(_) => {
+                registered_index += 1;
+                registered_index - 1
+            }
+            FrictionKind::Torque => 0,
+        };
         let speed: Vec<f64> = recording.u.iter().zip(&recording.v).map(|(u, v)| u.hypot(*v)).collect();
         paths = paths.series(run_series(*kind, index, label, &recording.y, &recording.x).clip_note(LEFT_THE_PLOT));
         speeds = speeds.series(run_series(*kind, index, label, &recording.t, &speed));

@@ -330,11 +330,14 @@ impl Registry {
             assert!(!BUILTIN_INPUTS.contains(&name.as_str()), "the input kind {name:?} is built in");
         }
         let mut installed = installed().write().unwrap_or_else(PoisonError::into_inner);
-        installed.tyres.extend(self.tyres);
-        installed.frictions.extend(self.frictions);
-        installed.actuators.extend(self.actuators);
-        installed.terrains.extend(self.terrains);
-        installed.controllers.extend(self.controllers);
+        // Copy on write: readers hold the registry they were given, unchanged.
+        let mut next = Registry::clone(&installed);
+        next.tyres.extend(self.tyres);
+        next.frictions.extend(self.frictions);
+        next.actuators.extend(self.actuators);
+        next.terrains.extend(self.terrains);
+        next.controllers.extend(self.controllers);
+        *installed = Arc::new(next);
     }
 
     /// The registered tyre model `name`.
@@ -413,15 +416,16 @@ pub const BUILTIN_FRICTIONS: [&str; 4] = ["slip", "torque", "both", "all"];
 /// The terrain kinds a scenario file has built in.
 pub const BUILTIN_TERRAINS: [&str; 3] = ["flat", "inclined-plane", "height-map"];
 
-fn installed() -> &'static RwLock<Registry> {
-    static INSTALLED: OnceLock<RwLock<Registry>> = OnceLock::new();
-    INSTALLED.get_or_init(|| RwLock::new(Registry::new()))
+fn installed() -> &'static RwLock<Arc<Registry>> {
+    static INSTALLED: OnceLock<RwLock<Arc<Registry>>> = OnceLock::new();
+    INSTALLED.get_or_init(|| RwLock::new(Arc::new(Registry::new())))
 }
 
-/// A copy of the registry installed in this process (cheap: the factories are shared).
+/// The registry installed in this process, shared: reading every tyre table of every file
+/// asks for it, and this costs a reference count, not a copy.
 #[must_use]
-pub fn current() -> Registry {
-    installed().read().unwrap_or_else(PoisonError::into_inner).clone()
+pub fn current() -> Arc<Registry> {
+    Arc::clone(&installed().read().unwrap_or_else(PoisonError::into_inner))
 }
 
 /// Runs a registered model's `factory` on the file's `params` (the table at `path`), then
