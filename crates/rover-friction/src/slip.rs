@@ -22,10 +22,17 @@ pub(crate) fn wheel_kinematics(
     omega: f64,
     low_speed: &LowSpeed,
 ) -> WheelContact {
+    let mut contact = wheel_velocities(input, geometry, omega);
+    let slip = Slip::compute(contact.u_wc, contact.v_wc, contact.u_tan, low_speed);
+    (contact.slip_x, contact.slip_y) = (slip.x, slip.y);
+    contact
+}
+
+/// The wheel-centre and tangential velocities of [`wheel_kinematics`], without the slip
+/// (for a wheel whose slip comes from its contact patch's deflection instead).
+pub(crate) fn wheel_velocities(input: &FrictionInput<'_>, geometry: &WheelGeometry, omega: f64) -> WheelContact {
     let (u_wc, v_wc) = wheel_centre_velocity(input.u, input.v, input.r, geometry);
-    let u_tan = geometry.radius * omega;
-    let slip = Slip::compute(u_wc, v_wc, u_tan, low_speed);
-    WheelContact { u_wc, v_wc, u_tan, slip_x: slip.x, slip_y: slip.y, ..WheelContact::default() }
+    WheelContact { u_wc, v_wc, u_tan: geometry.radius * omega, ..WheelContact::default() }
 }
 
 /// The slip normalisation: which speeds it takes the larger of, and how it is kept away

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check, positive};
 use crate::load::{LoadModel, LoadStatus, WeightDistribution};
 use crate::load_transfer::{self, Spin};
-use crate::slip::{LowSpeed, magnitude, wheel_kinematics};
+use crate::slip::{LowSpeed, magnitude, wheel_kinematics, wheel_velocities};
 use crate::standstill::{DEFLECTION_STATES, has_deflection, transient_slip};
 use crate::tyre::{SlipVelocity, TyreConditions, TyreModel};
 use crate::{
@@ -546,10 +546,14 @@ impl Friction for SlipFriction {
         // One pass over the wheels for everything that does not depend on the loads.
         let wheels = out.wheels.iter_mut().zip(input.wheel_speed).take(self.wheels.len());
         for (k, (contact, &omega)) in wheels.enumerate() {
-            *contact = wheel_kinematics(input, &self.wheels[k].geometry, omega, &self.params.low_speed);
+            let geometry = &self.wheels[k].geometry;
             if deflected && self.facts[k].deflection {
+                // The slip is the patch's deflection's: the kinematic one is not needed.
+                *contact = wheel_velocities(input, geometry, omega);
                 let range = self.state_range(k);
                 transient_slip(contact, &self.params.low_speed, &state[range.clone()], &mut state_derivative[range]);
+            } else {
+                *contact = wheel_kinematics(input, geometry, omega, &self.params.low_speed);
             }
             if !self.shared_curve {
                 self.fixed_coefficients(k, contact, share, state, state_derivative);
