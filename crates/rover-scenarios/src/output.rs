@@ -132,23 +132,51 @@ impl RunObserver for TimeseriesWriter {
     fn record(&mut self, s: &Snapshot) -> Result<(), ScenarioError> {
         let line = &mut self.line;
         line.clear();
-        push_number(line, s.t);
-        for &value in s.eta.iter().chain(&s.nu) {
-            line.push(',');
-            push_number(line, value);
-        }
-        for w in &s.wheels {
-            let c = &w.contact;
-            for value in [
-                w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y,
-                c.load,
-            ] {
+        for_each_value(s, |index, value| {
+            if index > 0 {
                 line.push(',');
-                push_number(line, value);
             }
-        }
+            push_number(line, value);
+        });
         line.push('\n');
         self.file.writer.write_all(line.as_bytes()).map_err(|e| io_error(&self.file.target, e))
+    }
+}
+
+/// Calls `f` with each value of `s`'s row of `timeseries.csv` and its column's index, in the
+/// order of [`timeseries_header`]: the one definition of a row, for the file and for
+/// [`TimeseriesColumns`].
+fn for_each_value(s: &Snapshot, mut f: impl FnMut(usize, f64)) {
+    let body = std::iter::once(s.t).chain(s.eta.iter().copied()).chain(s.nu.iter().copied());
+    let wheels = s.wheels.iter().flat_map(|w| {
+        let c = &w.contact;
+        [w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y, c.load]
+    });
+    for (index, value) in body.chain(wheels).enumerate() {
+        f(index, value);
+    }
+}
+
+/// The columns of `timeseries.csv` in memory: the same values, bit for bit, one `Vec` per
+/// column (for the Python package and other in-process users).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TimeseriesColumns {
+    /// Column names, as in the file's header.
+    pub names: Vec<String>,
+    /// `values[j][i]`: column `j` at control instant `i`.
+    pub values: Vec<Vec<f64>>,
+}
+
+impl RunObserver for TimeseriesColumns {
+    fn start(&mut self, wheels: usize) -> Result<(), ScenarioError> {
+        self.names = timeseries_header(wheels).split(',').map(str::to_owned).collect();
+        self.values = vec![Vec::new(); self.names.len()];
+        Ok(())
+    }
+
+    fn record(&mut self, s: &Snapshot) -> Result<(), ScenarioError> {
+        for_each_value(s, |index, value| self.values[index].push(value));
+        Ok(())
     }
 }
 

@@ -2,6 +2,7 @@
 //! test binary so that the suite builds and links once per crate.
 
 mod closed_loop;
+mod columns;
 mod common;
 mod controller;
 mod fuzz_corpus;
