@@ -1,0 +1,93 @@
+"""The Python package against the ``rover`` command: the same numbers, bit for bit.
+
+The command's binary is taken from ``ROVER_BIN`` (``.ci/run`` sets it to the workspace's
+release build); tests that need it are skipped without it.
+"""
+
+import csv
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rover_sim
+
+ROVER = os.environ.get("ROVER_BIN")
+needs_cli = pytest.mark.skipif(not ROVER, reason="set ROVER_BIN to the rover binary")
+
+
+def cli_run(tmp_path: Path, name: str, friction: str) -> tuple[dict, dict]:
+    """``rover run NAME --friction FRICTION``'s summary and time series."""
+    subprocess.run([ROVER, "run", name, "--friction", friction, "--out", str(tmp_path), "--quiet"], check=True)
+    folder = tmp_path / name / friction
+    summary = json.loads((folder / "summary.json").read_text())
+    with open(folder / "timeseries.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    columns = {name: np.array([float(row[j]) for row in rows[1:]]) for j, name in enumerate(rows[0])}
+    return summary, columns
+
+
+def test_builtin_names_and_loading():
+    names = rover_sim.builtin_names()
+    assert "straight-line" in names and "serpentine-2d" in names
+    scenario = rover_sim.load("straight-line")
+    assert scenario.name == "straight-line"
+    # A scenario file's text reads back unchanged.
+    text = scenario.to_toml()
+    assert rover_sim.Scenario.from_toml(text).to_toml() == text
+
+
+@needs_cli
+@pytest.mark.parametrize("name,friction", [("straight-line", "slip"), ("straight-line", "torque"), ("serpentine-2d", "slip")])
+def test_runs_equal_the_command_bit_for_bit(tmp_path, name, friction):
+    summary, columns = cli_run(tmp_path, name, friction)
+    run = rover_sim.run(rover_sim.load(name), friction=friction)
+    assert run.summary == summary
+    assert run.columns == list(columns)
+    for column, values in columns.items():
+        ours = run.timeseries[column]
+        assert ours.dtype == np.float64 and ours.shape == values.shape
+        assert np.array_equal(ours.view(np.uint64), values.view(np.uint64)), column
+
+
+def test_errors_name_the_key_path():
+    text = rover_sim.load("straight-line").to_toml().replace("mass = 2.148", 'mass = "heavy"')
+    with pytest.raises(rover_sim.ScenarioError, match=r"rover\.mass: invalid type"):
+        rover_sim.Scenario.from_toml(text)
+    with pytest.raises(ValueError, match="did you mean `serpentine-3d`"):
+        rover_sim.load("serpentin-3d")
+    bad = rover_sim.Scenario.from_toml(rover_sim.load("straight-line").to_toml().replace("mass = 2.148", "mass = -1.0"))
+    with pytest.raises(rover_sim.ScenarioError, match=r"rover\.mass: must be finite and greater than 0, got -1"):
+        rover_sim.run(bad)
+    with pytest.raises(ValueError, match="unknown model `sand`"):
+        rover_sim.run(rover_sim.load("straight-line"), friction="sand")
+
+
+@needs_cli
+@pytest.mark.parametrize("model,preset", [("pacejka-paper", None), ("burckhardt", "snow"), ("lugre", None)])
+def test_tyre_mu_equals_rover_tyre(model, preset):
+    args = [ROVER, "tyre", "--model", model, "--slip", "0:1:0.01", "--speed", "0.5"]
+    if preset:
+        args += ["--preset", preset]
+    rows = subprocess.run(args, check=True, capture_output=True, text=True).stdout.strip().splitlines()[1:]
+    # The command evaluates at FROM + STEP i and prints the slips rounded; the same here.
+    slips = 0.0 + 0.01 * np.arange(len(rows), dtype=np.float64)
+    expected = np.array([float(r.split(",")[1]) for r in rows])
+    mu = rover_sim.tyre_mu(model, slips, preset=preset, speed=0.5)
+    assert np.array_equal(mu, expected)
+
+
+def test_tyre_mu_takes_parameters_and_refuses_bad_ones():
+    half = np.linspace(0.0, 1.0, 501)
+    slips = np.concatenate([-half[::-1], half])
+    low = rover_sim.tyre_mu("pacejka-paper", slips, mu_max=0.5)
+    assert np.max(np.abs(low)) <= 0.5 and low[500] == 0.0
+    # Odd in the slip.
+    assert np.array_equal(low[::-1], -low)
+    with pytest.raises(ValueError, match="unknown parameter `mu`"):
+        rover_sim.tyre_mu("pacejka-paper", slips, mu=0.5)
+    with pytest.raises(ValueError, match="load: must be finite"):
+        rover_sim.tyre_mu("pacejka-paper", slips, load=-1.0)
