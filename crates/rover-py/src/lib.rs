@@ -3,13 +3,13 @@
 //! the simulator works, and a Rust panic reaches Python as an exception, never a crash.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rover_friction::TyreConditions;
 use rover_friction::tyre::mu_batch;
 use rover_scenarios::output::TimeseriesColumns;
-use rover_scenarios::{BUILTIN_NAMES, FrictionKind};
+use rover_scenarios::{BUILTIN_NAMES, FrictionKind, Prepared, prepare};
 
 pyo3::create_exception!(
     _core,
@@ -55,8 +55,204 @@ impl Scenario {
         self.inner.description.clone()
     }
 
+    /// The scenario as a dict of the scenario file's tables and keys.
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let text = serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+    }
+
+    /// The value at the key path `path` (`"rover.wheels[0].tyre.mu_max"`), as the file holds it.
+    fn get(&self, py: Python<'_>, path: &str) -> PyResult<Py<PyAny>> {
+        let doc = self.document()?;
+        let value = navigate(&doc, path)?;
+        let text = serde_json::to_string(value).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+    }
+
+    /// A copy of the scenario with the value at the key path `path` replaced by `value` (a
+    /// number, string, bool, list or dict), read and validated as a scenario file is: a
+    /// bad value raises `ScenarioError` naming the path.
+    fn set(&self, py: Python<'_>, path: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let mut doc = self.document()?;
+        let json: String = py.import("json")?.call_method1("dumps", (value,))?.extract()?;
+        let new: toml::Value =
+            serde_json::from_str(&json).map_err(|e| PyValueError::new_err(format!("{path}: {e}")))?;
+        *navigate_mut(&mut doc, path)? = new;
+        let text = toml::to_string(&doc).map_err(|e| PyValueError::new_err(format!("{path}: {e}")))?;
+        let inner = rover_scenarios::from_toml(&text, "<set>").map_err(|e| scenario_error(&e))?;
+        rover_scenarios::validate(&inner, FrictionKind::Slip).map_err(|e| scenario_error(&e))?;
+        Ok(Self { inner })
+    }
+
     fn __repr__(&self) -> String {
         format!("Scenario({:?})", self.inner.name)
+    }
+}
+
+impl Scenario {
+    fn document(&self) -> PyResult<toml::Table> {
+        let text = rover_scenarios::to_toml(&self.inner).map_err(|e| scenario_error(&e))?;
+        text.parse::<toml::Table>().map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+}
+
+/// One step of a key path: a key or an array index.
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// `rover.wheels[0].tyre.mu_max` as its steps.
+fn steps(path: &str) -> PyResult<Vec<Step>> {
+    let bad = || PyKeyError::new_err(format!("{path}: not a key path (keys joined by dots, [k] for an index)"));
+    let mut out = Vec::new();
+    for part in path.split('.') {
+        let (key, mut rest) = part.split_once('[').map_or((part, ""), |(k, r)| (k, r));
+        if key.is_empty() {
+            return Err(bad());
+        }
+        out.push(Step::Key(key.to_owned()));
+        while !rest.is_empty() {
+            let (index, tail) = rest.split_once(']').ok_or_else(bad)?;
+            out.push(Step::Index(index.parse().map_err(|_| bad())?));
+            rest = tail.strip_prefix('[').unwrap_or(tail);
+            if !tail.is_empty() && !tail.starts_with('[') {
+                return Err(bad());
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn missing(path: &str) -> PyErr {
+    PyKeyError::new_err(format!("{path}: no such key in this scenario (`rover show` prints every key)"))
+}
+
+fn navigate<'a>(doc: &'a toml::Table, path: &str) -> PyResult<&'a toml::Value> {
+    let mut steps = steps(path)?.into_iter();
+    let Some(Step::Key(first)) = steps.next() else { return Err(missing(path)) };
+    let mut value = doc.get(&first).ok_or_else(|| missing(path))?;
+    for step in steps {
+        value = match (step, value) {
+            (Step::Key(k), toml::Value::Table(t)) => t.get(&k),
+            (Step::Index(i), toml::Value::Array(a)) => a.get(i),
+            _ => None,
+        }
+        .ok_or_else(|| missing(path))?;
+    }
+    Ok(value)
+}
+
+fn navigate_mut<'a>(doc: &'a mut toml::Table, path: &str) -> PyResult<&'a mut toml::Value> {
+    let mut steps = steps(path)?.into_iter();
+    let Some(Step::Key(first)) = steps.next() else { return Err(missing(path)) };
+    let mut value = doc.get_mut(&first).ok_or_else(|| missing(path))?;
+    for step in steps {
+        value = match (step, value) {
+            (Step::Key(k), toml::Value::Table(t)) => t.get_mut(&k),
+            (Step::Index(i), toml::Value::Array(a)) => a.get_mut(i),
+            _ => None,
+        }
+        .ok_or_else(|| missing(path))?;
+    }
+    Ok(value)
+}
+
+/// A scenario's simulation for your own control loop, in the pattern of MuJoCo's Python
+/// API: set the voltages, step one or more control periods, read the time, the state and
+/// a snapshot of the contact.
+// Unsendable: a simulation belongs to the thread that made it (its integrator is not Sync).
+#[pyclass(module = "rover_sim._core", name = "Simulation", unsendable)]
+struct Simulation {
+    scenario: rover_scenarios::Scenario,
+    kind: FrictionKind,
+    prepared: Prepared,
+}
+
+#[pymethods]
+impl Simulation {
+    /// The simulation of `scenario` with the friction model `friction`, at its start pose,
+    /// at rest, with every motor at 0 V.
+    #[new]
+    #[pyo3(signature = (scenario, friction = "slip"))]
+    fn new(scenario: &Scenario, friction: &str) -> PyResult<Self> {
+        let kind = friction_kind(friction)?;
+        let prepared = prepare(&scenario.inner, kind).map_err(|e| scenario_error(&e))?;
+        Ok(Self { scenario: scenario.inner.clone(), kind, prepared })
+    }
+
+    /// Sets one voltage per wheel (V), held from now on (the motors saturate at their limit).
+    fn set_voltages(&mut self, voltages: Vec<f64>) -> PyResult<()> {
+        self.prepared.simulation.set_voltages(&voltages).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// Advances `n` control periods (the GIL is released meanwhile).
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let sim = &mut self.prepared.simulation;
+        py.detach(|| (0..n).try_for_each(|_| sim.step())).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.prepared.simulation.time()
+    }
+
+    /// The control period (s): one `step()`.
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.prepared.simulation.control_period()
+    }
+
+    /// The number of control periods the scenario runs (its time limit).
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.prepared.steps
+    }
+
+    /// A copy of the state vector (x, y, psi, u, v, r, the supply energy, then each
+    /// actuator's and each wheel's own states).
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.prepared.simulation.state())
+    }
+
+    /// The pose, the velocities and every wheel's contact at this instant, as a dict: `t`,
+    /// `x`, `y`, `z`, `phi`, `theta`, `psi`, `u`, `v`, `w`, `p`, `q`, `r`,
+    /// `supply_energy`, and `wheels`, a list of dicts with the per-wheel columns of
+    /// `timeseries.csv` (`V`, `i`, `omega`, `u_wc`, `v_wc`, `u_tan`, `sx`, `sy`, `fx`, `fy`, `fz`).
+    fn snapshot<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.prepared.simulation.snapshot().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let out = PyDict::new(py);
+        out.set_item("t", s.t)?;
+        for (name, value) in ["x", "y", "z", "phi", "theta", "psi"].iter().zip(s.eta) {
+            out.set_item(name, value)?;
+        }
+        for (name, value) in ["u", "v", "w", "p", "q", "r"].iter().zip(s.nu) {
+            out.set_item(name, value)?;
+        }
+        out.set_item("supply_energy", s.supply_energy)?;
+        let mut wheels = Vec::with_capacity(s.wheels.len());
+        for w in &s.wheels {
+            let c = &w.contact;
+            let wheel = PyDict::new(py);
+            for (name, value) in rover_scenarios::output::WHEEL_COLUMNS.iter().zip([
+                w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y,
+                c.load,
+            ]) {
+                wheel.set_item(name, value)?;
+            }
+            wheels.push(wheel);
+        }
+        out.set_item("wheels", wheels)?;
+        Ok(out)
+    }
+
+    /// Back to the start: the start pose, at rest, 0 V, time 0.
+    fn reset(&mut self) -> PyResult<()> {
+        self.prepared = prepare(&self.scenario, self.kind).map_err(|e| scenario_error(&e))?;
+        Ok(())
     }
 }
 
@@ -130,7 +326,12 @@ fn run(py: Python<'_>, scenario: &Scenario, friction: &str) -> PyResult<Run> {
             rover_scenarios::run(&scenario, kind, &mut columns).map(|summary| (summary, columns))
         })
         .map_err(|e| scenario_error(&e))?;
-    let text = serde_json::to_string(&summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    make_run(py, &summary, columns)
+}
+
+/// A [`Run`] from a finished run's summary and columns (the columns move into numpy).
+fn make_run(py: Python<'_>, summary: &rover_scenarios::RunSummary, columns: TimeseriesColumns) -> PyResult<Run> {
+    let text = serde_json::to_string(summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let summary = py.import("json")?.call_method1("loads", (text,))?.cast_into::<PyDict>()?.unbind();
     let timeseries = PyDict::new(py);
     let TimeseriesColumns { names, values } = columns;
@@ -138,6 +339,43 @@ fn run(py: Python<'_>, scenario: &Scenario, friction: &str) -> PyResult<Run> {
         timeseries.set_item(name, column.into_pyarray(py))?;
     }
     Ok(Run { summary, timeseries: timeseries.unbind(), columns: names })
+}
+
+/// Runs every scenario of `scenarios` with the friction model `friction`, in parallel on
+/// `threads` threads (default: one per core) with the GIL released; the results are in
+/// the order of `scenarios` and the same at any thread count (each run is independent).
+#[pyfunction]
+#[pyo3(signature = (scenarios, friction = "slip", threads = None))]
+fn run_many(
+    py: Python<'_>,
+    scenarios: Vec<PyRef<'_, Scenario>>,
+    friction: &str,
+    threads: Option<usize>,
+) -> PyResult<Vec<Run>> {
+    use rayon::prelude::*;
+    let kind = friction_kind(friction)?;
+    let list: Vec<rover_scenarios::Scenario> = scenarios.iter().map(|s| s.inner.clone()).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| PyValueError::new_err(format!("threads: {e}")))?;
+    let results: Vec<_> = py.detach(|| {
+        pool.install(|| {
+            list.par_iter()
+                .map(|scenario| {
+                    let mut columns = TimeseriesColumns::default();
+                    rover_scenarios::run(scenario, kind, &mut columns).map(|summary| (summary, columns))
+                })
+                .collect()
+        })
+    });
+    results
+        .into_iter()
+        .map(|result| {
+            let (summary, columns) = result.map_err(|e| scenario_error(&e))?;
+            make_run(py, &summary, columns)
+        })
+        .collect()
 }
 
 /// The friction coefficient `mu(S)` of the tyre model `model` at every slip of `slips` (a
@@ -184,9 +422,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add_class::<Scenario>()?;
     m.add_class::<Run>()?;
+    m.add_class::<Simulation>()?;
     m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_many, m)?)?;
     m.add_function(wrap_pyfunction!(tyre_mu, m)?)?;
     Ok(())
 }

@@ -91,3 +91,67 @@ def test_tyre_mu_takes_parameters_and_refuses_bad_ones():
         rover_sim.tyre_mu("pacejka-paper", slips, mu=0.5)
     with pytest.raises(ValueError, match="load: must be finite"):
         rover_sim.tyre_mu("pacejka-paper", slips, load=-1.0)
+
+
+def test_key_paths_read_and_set_values_with_the_files_validation():
+    scenario = rover_sim.load("straight-line")
+    assert scenario.get("rover.mass") == 2.148
+    assert scenario.to_dict()["rover"]["mass"] == 2.148
+    assert scenario.get("rover.wheels[3].tyre.model") == "pacejka-paper"
+    heavier = scenario.set("rover.mass", 3.0)
+    assert heavier.get("rover.mass") == 3.0 and scenario.get("rover.mass") == 2.148
+    grippy = scenario.set("rover.wheels[0].tyre.mu_max", 1.2)
+    assert grippy.get("rover.wheels[0].tyre.mu_max") == 1.2
+    with pytest.raises(rover_sim.ScenarioError, match=r"rover\.mass: must be finite and greater than 0, got -1"):
+        scenario.set("rover.mass", -1.0)
+    with pytest.raises(rover_sim.ScenarioError, match=r"rover\.wheels\[0\]\.tyre\.mu_max: invalid type"):
+        scenario.set("rover.wheels[0].tyre.mu_max", "high")
+    with pytest.raises(KeyError, match="no such key"):
+        scenario.get("rover.mas")
+
+
+def replay(scenario, friction):
+    """The scenario's voltage schedule fed to a Simulation, one row per control instant."""
+    segments = scenario.get("input.segments")
+    sim = rover_sim.Simulation(scenario, friction=friction)
+    rows = []
+    for _ in range(sim.steps + 1):
+        t = sim.time + 1e-9  # the schedule's own margin
+        voltage = next((s["voltage"] for s in segments if t < s["until"]), 0.0)
+        sim.set_voltages([voltage] * 4)
+        rows.append(sim.snapshot())
+        if len(rows) <= sim.steps:
+            sim.step()
+    return sim, rows
+
+
+def test_a_simulation_loop_fed_table_one_reproduces_run():
+    scenario = rover_sim.load("straight-line")
+    for friction, exact in [("torque", True), ("slip", False)]:
+        run = rover_sim.run(scenario, friction=friction)
+        sim, rows = replay(scenario, friction)
+        x = np.array([r["x"] for r in rows])
+        omega = np.array([r["wheels"][0]["omega"] for r in rows])
+        if exact:
+            # Fixed-step RK4: the same steps as the runner, so the same bits.
+            assert np.array_equal(x, run.timeseries["x"]) and np.array_equal(omega, run.timeseries["omega_1"])
+        else:
+            # The runner lets the stiff integrator step across instants where the schedule
+            # holds; a loop that does not say so takes other steps: the same run within the
+            # integrator's tolerance (rtol 1e-4), the wheel speeds within 0.2 % of their range.
+            assert np.max(np.abs(x - run.timeseries["x"])) < 1e-4
+            scale = np.max(np.abs(run.timeseries["omega_1"]))
+            assert np.max(np.abs(omega - run.timeseries["omega_1"])) < 2e-3 * scale
+        end = sim.state.copy()
+        sim.reset()
+        assert sim.time == 0.0 and sim.snapshot()["x"] == 0.0 and not np.array_equal(sim.state, end)
+
+
+def test_run_many_equals_serial_runs_at_any_thread_count():
+    scenarios = [rover_sim.load("straight-line").set("rover.mass", m) for m in (1.8, 2.148, 2.6)]
+    serial = [rover_sim.run(s) for s in scenarios]
+    for threads in (1, 2):
+        runs = rover_sim.run_many(scenarios, threads=threads)
+        assert [r.summary for r in runs] == [r.summary for r in serial]
+        for a, b in zip(runs, serial):
+            assert all(np.array_equal(a.timeseries[c], b.timeseries[c]) for c in b.columns)

@@ -22,6 +22,37 @@ class Scenario:
     @property
     def description(self) -> str:
         """The scenario's one-line description."""
+    def to_dict(self) -> dict[str, Any]:
+        """The scenario as a dict of the file's tables and keys."""
+    def get(self, path: str) -> Any:
+        """The value at a key path such as ``"rover.wheels[0].tyre.mu_max"``."""
+    def set(self, path: str, value: Any) -> Scenario:
+        """A validated copy with the value at ``path`` replaced."""
+
+class Simulation:
+    """A scenario's simulation for your own control loop."""
+
+    def __init__(self, scenario: Scenario, friction: str = "slip") -> None: ...
+    def set_voltages(self, voltages: list[float]) -> None:
+        """One voltage per wheel (V), held from now on."""
+    def step(self, n: int = 1) -> None:
+        """Advances ``n`` control periods."""
+    @property
+    def time(self) -> float:
+        """The simulated time (s)."""
+    @property
+    def control_period(self) -> float:
+        """The control period (s)."""
+    @property
+    def steps(self) -> int:
+        """The scenario's number of control periods."""
+    @property
+    def state(self) -> npt.NDArray[np.float64]:
+        """A copy of the state vector."""
+    def snapshot(self) -> dict[str, Any]:
+        """Pose, velocities and every wheel's contact at this instant."""
+    def reset(self) -> None:
+        """Back to the start."""
 
 class Run:
     """The result of one run."""
@@ -44,6 +75,9 @@ def load(name_or_path: str) -> Scenario:
 
 def run(scenario: Scenario, friction: str = "slip") -> Run:
     """Runs a scenario in memory with the friction model ``slip`` or ``torque``."""
+
+def run_many(scenarios: list[Scenario], friction: str = "slip", threads: int | None = None) -> list[Run]:
+    """Runs every scenario in parallel, results in order."""
 
 def tyre_mu(
     model: str,
