@@ -8,6 +8,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rover_friction::TyreConditions;
 use rover_friction::tyre::mu_batch;
+use std::time::{Duration, Instant};
+
+use rover_scenarios::RunObserver;
 use rover_scenarios::output::TimeseriesColumns;
 use rover_scenarios::{BUILTIN_NAMES, FrictionKind, Prepared, prepare};
 
@@ -320,14 +323,44 @@ fn friction_kind(name: &str) -> PyResult<FrictionKind> {
 fn run(py: Python<'_>, scenario: &Scenario, friction: &str) -> PyResult<Run> {
     let kind = friction_kind(friction)?;
     let scenario = scenario.inner.clone();
-    let (summary, columns) = py
-        .detach(move || {
-            let mut columns = TimeseriesColumns::default();
-            rover_scenarios::run(&scenario, kind, &mut columns).map(|summary| (summary, columns))
-        })
-        .map_err(|e| scenario_error(&e))?;
-    make_run(py, &summary, columns)
+    let mut observer = SignalChecking { columns: TimeseriesColumns::default(), last: Instant::now(), raised: None };
+    let result = py.detach(|| rover_scenarios::run(&scenario, kind, &mut observer));
+    if let Some(error) = observer.raised {
+        return Err(error);
+    }
+    let summary = result.map_err(|e| scenario_error(&e))?;
+    make_run(py, &summary, observer.columns)
 }
+
+/// Records the columns and, every 50 ms of wall time, takes the GIL back for a moment to
+/// let Python run its signal handlers: Ctrl-C during a long run raises `KeyboardInterrupt`
+/// within that time instead of when the run ends.
+struct SignalChecking {
+    columns: TimeseriesColumns,
+    last: Instant,
+    raised: Option<PyErr>,
+}
+
+impl RunObserver for SignalChecking {
+    fn start(&mut self, wheels: usize) -> Result<(), rover_scenarios::ScenarioError> {
+        self.columns.start(wheels)
+    }
+
+    fn record(&mut self, snapshot: &rover_sim::Snapshot) -> Result<(), rover_scenarios::ScenarioError> {
+        self.columns.record(snapshot)?;
+        if self.last.elapsed() >= SIGNAL_CHECK {
+            self.last = Instant::now();
+            if let Err(error) = Python::attach(|py| py.check_signals()) {
+                self.raised = Some(error);
+                return Err(rover_scenarios::ScenarioError::Interrupted);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How often a run lets Python handle signals.
+const SIGNAL_CHECK: Duration = Duration::from_millis(50);
 
 /// A [`Run`] from a finished run's summary and columns (the columns move into numpy).
 fn make_run(py: Python<'_>, summary: &rover_scenarios::RunSummary, columns: TimeseriesColumns) -> PyResult<Run> {

@@ -155,3 +155,20 @@ def test_run_many_equals_serial_runs_at_any_thread_count():
         assert [r.summary for r in runs] == [r.summary for r in serial]
         for a, b in zip(runs, serial):
             assert all(np.array_equal(a.timeseries[c], b.timeseries[c]) for c in b.columns)
+
+
+def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_within_a_second():
+    import signal
+    import threading
+    import time
+
+    # An hour of the straight line: about 0.7 s of work on the CI machine, 14 times the
+    # moment the signal comes.
+    scenario = rover_sim.load("straight-line").set("duration", 3600.0)
+    timer = threading.Timer(0.05, lambda: signal.raise_signal(signal.SIGINT))
+    timer.start()
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        rover_sim.run(scenario, friction="slip")
+    assert time.monotonic() - started < 0.05 + 1.0
+    timer.join()
