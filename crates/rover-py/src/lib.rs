@@ -3,7 +3,7 @@
 //! the simulator works, and a Rust panic reaches Python as an exception, never a crash.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rover_friction::TyreConditions;
@@ -288,11 +288,34 @@ impl Run {
         self.columns.clone()
     }
 
+    /// The time series as a pandas DataFrame (one column per column of `timeseries.csv`).
+    /// Raises ImportError naming pandas when it is not installed.
+    fn to_pandas(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let pandas = import_for(py, "pandas", "to_pandas")?;
+        Ok(pandas.call_method1("DataFrame", (self.timeseries.clone_ref(py),))?.unbind())
+    }
+
+    /// The time series as a polars DataFrame. Raises ImportError naming polars when it is
+    /// not installed.
+    fn to_polars(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let polars = import_for(py, "polars", "to_polars")?;
+        Ok(polars.call_method1("DataFrame", (self.timeseries.clone_ref(py),))?.unbind())
+    }
+
     fn __repr__(&self, py: Python<'_>) -> String {
         let summary = self.summary.bind(py);
         let get = |key: &str| summary.get_item(key).ok().flatten().map(|v| v.to_string()).unwrap_or_default();
         format!("Run(scenario={}, friction={}, completed={})", get("scenario"), get("friction"), get("completed"))
     }
+}
+
+/// The module `package`, or an ImportError that says `method` needs it and how to get it.
+fn import_for<'py>(py: Python<'py>, package: &str, method: &str) -> PyResult<Bound<'py, PyModule>> {
+    py.import(package).map_err(|_| {
+        PyImportError::new_err(format!(
+            "Run.{method}() needs the {package} package, which is not installed: pip install {package}"
+        ))
+    })
 }
 
 /// The built-in scenarios' names (`rover list` without `paper`).

@@ -172,3 +172,17 @@ def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_within_a_second():
         rover_sim.run(scenario, friction="slip")
     assert time.monotonic() - started < 0.05 + 1.0
     timer.join()
+
+
+def test_dataframes_have_the_columns_or_name_the_missing_package():
+    import importlib.util
+
+    run = rover_sim.run(rover_sim.load("straight-line"))
+    for package, method in [("pandas", run.to_pandas), ("polars", run.to_polars)]:
+        if importlib.util.find_spec(package) is None:
+            with pytest.raises(ImportError, match=f"needs the {package} package"):
+                method()
+            continue
+        frame = method()
+        assert list(frame.columns) == run.columns
+        assert np.array_equal(frame["x"].to_numpy(), run.timeseries["x"])

@@ -66,6 +66,10 @@ class Run:
     @property
     def columns(self) -> list[str]:
         """The column names, in the file's order."""
+    def to_pandas(self) -> Any:
+        """The time series as a pandas DataFrame (ImportError without pandas)."""
+    def to_polars(self) -> Any:
+        """The time series as a polars DataFrame (ImportError without polars)."""
 
 def builtin_names() -> list[str]:
     """The built-in scenarios' names."""
