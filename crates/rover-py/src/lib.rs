@@ -2,7 +2,7 @@
 //! `__init__.py` re-exports it; `_core.pyi` types it. Every function releases the GIL while
 //! the simulator works, and a Rust panic reaches Python as an exception, never a crash.
 
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -58,9 +58,25 @@ impl Scenario {
         self.inner.description.clone()
     }
 
+    /// A scenario from a dict of a scenario file's tables and keys (as `to_dict` gives it),
+    /// read and validated as a file is: errors name the key path.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, dict: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let json: String = py.import("json")?.call_method1("dumps", (dict,))?.extract()?;
+        let table: toml::Table = serde_json::from_str(&json).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+        let text = toml::to_string(&table).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+        rover_scenarios::from_toml(&text, "<dict>").map(|inner| Self { inner }).map_err(|e| {
+            // The line and column would be those of a text the caller never saw.
+            let message = e.to_string();
+            let message = message.rfind(" (line ").map_or(message.as_str(), |at| &message[..at]);
+            ScenarioError::new_err(message.to_owned())
+        })
+    }
+
     /// The scenario as a dict of the scenario file's tables and keys.
     fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let text = serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        // From the file's form, so that what a file leaves out (an absent sweep) is absent.
+        let text = serde_json::to_string(&self.document()?).map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
     }
 
@@ -463,14 +479,23 @@ fn tyre_mu<'py>(
     }
     let spec = rover_scenarios::tyre_spec(model, preset, &values).map_err(PyValueError::new_err)?;
     let tyre = spec.build().map_err(|e| PyValueError::new_err(format!("{model}: {e}")))?;
-    let slips = slips.as_array().to_vec();
     let conditions = TyreConditions { load, speed };
-    let mu = py.detach(move || {
-        let mut out = vec![0.0; slips.len()];
-        mu_batch(tyre.as_ref(), &slips, &conditions, &mut out);
-        out
-    });
-    Ok(mu.into_pyarray(py))
+    // Read in place when the array is contiguous, and written straight into numpy's array.
+    let copied;
+    let slips: &[f64] = match slips.as_slice() {
+        Ok(slice) => slice,
+        Err(_) => {
+            copied = slips.as_array().to_vec();
+            &copied
+        }
+    };
+    let mu = PyArray1::<f64>::zeros(py, slips.len(), false);
+    {
+        let mut out = mu.readwrite();
+        let out = out.as_slice_mut().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.detach(|| mu_batch(tyre.as_ref(), slips, &conditions, out));
+    }
+    Ok(mu)
 }
 
 #[pymodule]

@@ -186,3 +186,13 @@ def test_dataframes_have_the_columns_or_name_the_missing_package():
         frame = method()
         assert list(frame.columns) == run.columns
         assert np.array_equal(frame["x"].to_numpy(), run.timeseries["x"])
+
+
+def test_a_dict_reads_back_and_its_errors_name_the_key_path():
+    scenario = rover_sim.load("serpentine-3d")
+    d = scenario.to_dict()
+    assert rover_sim.Scenario.from_dict(d).to_toml() == scenario.to_toml()
+    d["rover"]["wheels"][2]["tyre"]["c"] = "x"
+    with pytest.raises(rover_sim.ScenarioError, match=r"rover\.wheels\[2\]\.tyre\.c: invalid type") as error:
+        rover_sim.Scenario.from_dict(d)
+    assert "line" not in str(error.value)

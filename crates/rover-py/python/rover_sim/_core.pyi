@@ -16,6 +16,9 @@ class Scenario:
         """Reads a scenario from the text of a TOML scenario file."""
     def to_toml(self) -> str:
         """The scenario as the text of a TOML scenario file."""
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> Scenario:
+        """A scenario from a dict of a file's tables and keys, validated."""
     @property
     def name(self) -> str:
         """The scenario's name."""
