@@ -453,9 +453,13 @@ fn run_many(
 /// The friction coefficient `mu(S)` of the tyre model `model` at every slip of `slips` (a
 /// float64 array), as `rover tyre --model MODEL` prints it: vectorised in Rust, through
 /// the model's batch kernel where it has one. `preset` names one of the model's presets,
-/// `load` (N) and `speed` (m/s) are the conditions, and keyword arguments set parameters.
+/// `load` (N; default the reference rover's static wheel load, 2.148 kg g / 4) and `speed`
+/// (m/s) are the conditions, and keyword arguments set parameters.
 #[pyfunction]
-#[pyo3(signature = (model, slips, preset = None, load = TyreConditions::REFERENCE.load, speed = 0.0, **params))]
+#[pyo3(
+    signature = (model, slips, preset = None, load = TyreConditions::REFERENCE.load, speed = 0.0, **params),
+    text_signature = "(model, slips, preset=None, load=5.26797, speed=0.0, **params)"
+)]
 fn tyre_mu<'py>(
     py: Python<'py>,
     model: &str,
