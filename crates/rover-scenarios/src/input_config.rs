@@ -59,22 +59,11 @@ impl Serialize for InputConfig {
 impl<'de> Deserialize<'de> for InputConfig {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let mut table = Table::deserialize(deserializer)?;
-        let kind = table.get("kind").and_then(Value::as_str).map(str::to_owned);
-        if let Some(kind) = kind
-            && !BUILTIN_INPUTS.contains(&kind.as_str())
+        let names = || registry::current().controller_names();
+        if let Some(kind) = registry::registered_tag(&mut table, "kind", &BUILTIN_INPUTS, names, "controller")
+            .map_err(D::Error::custom)?
         {
-            let registered = registry::current();
-            if registered.controller_factory(&kind).is_some() {
-                table.remove("kind");
-                return Ok(Self::Registered { kind, params: table });
-            }
-            let names = registered.controller_names();
-            if !names.is_empty() {
-                return Err(D::Error::custom(format!(
-                    "unknown variant `{kind}`, expected `voltage-schedule` or `autopilot`, or a registered controller: {}",
-                    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-                )));
-            }
+            return Ok(Self::Registered { kind, params: table });
         }
         let builtin = Builtin::deserialize(Value::Table(table)).map_err(|e| D::Error::custom(e.message()))?;
         Ok(match builtin {

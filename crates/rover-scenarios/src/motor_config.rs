@@ -65,10 +65,7 @@ impl MotorConfig {
             Self::Registered { model, params } => {
                 let registry = registry::current();
                 let Some(factory) = registry.actuator_factory(model) else {
-                    return Err(ScenarioError::Invalid {
-                        path: format!("{path}.model"),
-                        message: format!("no actuator model {model:?} is registered in this program"),
-                    });
+                    return Err(registry::not_registered(format!("{path}.model"), "actuator model", model));
                 };
                 registry::build_registered(path, params, |p| factory(p))
             }

@@ -33,7 +33,7 @@ use std::sync::{Arc, OnceLock, PoisonError, RwLock};
 
 use rover_actuator::Actuator;
 use rover_dynamics::Terrain;
-use rover_friction::{Friction, TyreModel, WheelGeometry};
+use rover_friction::{Friction, SlipWheel, TyreModel, WheelGeometry};
 use rover_sim::Rover;
 use toml::{Table, Value};
 
@@ -157,6 +157,19 @@ pub struct FrictionContext<'a> {
     pub cog_height: f64,
     /// Gravitational acceleration (m/s^2).
     pub gravity: f64,
+}
+
+impl FrictionContext<'_> {
+    /// Each wheel with its tyre, as the slip model takes them (`SlipFriction::new`): the
+    /// start of a friction model built on the slip model's.
+    #[must_use]
+    pub fn slip_wheels(&self) -> Vec<SlipWheel> {
+        self.wheels
+            .iter()
+            .zip(self.tyres)
+            .map(|(&geometry, tyre)| SlipWheel { geometry, tyre: Arc::clone(tyre) })
+            .collect()
+    }
 }
 
 /// Builds a registered friction model from the parameters a file gives it.
@@ -428,6 +441,12 @@ pub fn current() -> Arc<Registry> {
     Arc::clone(&installed().read().unwrap_or_else(PoisonError::into_inner))
 }
 
+/// The error for a file that names a `what` (`tyre model`, `terrain`) called `name` that
+/// this program has not registered; `path` is the key that names it.
+pub(crate) fn not_registered(path: String, what: &str, name: &str) -> ScenarioError {
+    ScenarioError::Invalid { path, message: format!("no {what} {name:?} is registered in this program") }
+}
+
 /// Runs a registered model's `factory` on the file's `params` (the table at `path`), then
 /// checks that it read every key: errors name the key under `path`.
 pub(crate) fn build_registered<T>(
@@ -440,6 +459,41 @@ pub(crate) fn build_registered<T>(
     let built = factory(&params).map_err(invalid)?;
     params.finish().map_err(invalid)?;
     Ok(built)
+}
+
+/// Reads the tag `tag` of a scenario table that names a built-in variant (`builtin`) or a
+/// registered model: `Ok(Some(name))`, the tag removed, for a registered one; `Ok(None)` for
+/// a table to read as a built-in (serde then reports a bad or missing tag itself); and, for
+/// a name that is neither while models of the kind are registered (`names`, asked for only
+/// then), serde's "unknown variant" message with the registered `what`s listed too.
+pub(crate) fn registered_tag(
+    table: &mut Table,
+    tag: &str,
+    builtin: &[&str],
+    names: impl FnOnce() -> Vec<String>,
+    what: &str,
+) -> Result<Option<String>, String> {
+    let Some(name) = table.get(tag).and_then(Value::as_str).map(str::to_owned) else { return Ok(None) };
+    if builtin.contains(&name.as_str()) {
+        return Ok(None);
+    }
+    let names = names();
+    if names.contains(&name) {
+        table.remove(tag);
+        return Ok(Some(name));
+    }
+    if names.is_empty() {
+        return Ok(None);
+    }
+    let quoted = |names: &mut dyn Iterator<Item = &str>| names.map(|n| format!("`{n}`")).collect::<Vec<_>>();
+    // As serde words the list of its variants.
+    let expected = match quoted(&mut builtin.iter().copied()).as_slice() {
+        [one] => one.clone(),
+        [a, b] => format!("{a} or {b}"),
+        all => format!("one of {}", all.join(", ")),
+    };
+    let registered = quoted(&mut names.iter().map(String::as_str)).join(", ");
+    Err(format!("unknown variant `{name}`, expected {expected}, or a registered {what}: {registered}"))
 }
 
 /// Writes a registered model's table as a file has it: `tag_key = tag` first, then its keys.

@@ -71,26 +71,11 @@ impl Serialize for TerrainConfig {
 impl<'de> Deserialize<'de> for TerrainConfig {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let mut table = Table::deserialize(deserializer)?;
-        let kind = table.get("kind").and_then(Value::as_str).map(str::to_owned);
-        if let Some(kind) = kind
-            && !BUILTIN_TERRAINS.contains(&kind.as_str())
+        let names = || registry::current().terrain_names();
+        if let Some(kind) = registry::registered_tag(&mut table, "kind", &BUILTIN_TERRAINS, names, "terrain")
+            .map_err(D::Error::custom)?
         {
-            let registered = registry::current();
-            if registered.terrain_factory(&kind).is_some() {
-                table.remove("kind");
-                return Ok(Self::Registered { kind, params: table });
-            }
-            let names = registered.terrain_names();
-            if !names.is_empty() {
-                let quoted = |names: &mut dyn Iterator<Item = &str>| {
-                    names.map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-                };
-                return Err(D::Error::custom(format!(
-                    "unknown variant `{kind}`, expected one of {}, or a registered terrain: {}",
-                    quoted(&mut BUILTIN_TERRAINS.iter().copied()),
-                    quoted(&mut names.iter().map(String::as_str))
-                )));
-            }
+            return Ok(Self::Registered { kind, params: table });
         }
         let builtin = Builtin::deserialize(Value::Table(table)).map_err(|e| D::Error::custom(e.message()))?;
         Ok(match builtin {
@@ -143,10 +128,7 @@ impl TerrainConfig {
             Self::Registered { ref kind, ref params } => {
                 let registry = registry::current();
                 let Some(factory) = registry.terrain_factory(kind) else {
-                    return Err(ScenarioError::Invalid {
-                        path: format!("{PATH}.kind"),
-                        message: format!("no terrain {kind:?} is registered in this program"),
-                    });
+                    return Err(registry::not_registered(format!("{PATH}.kind"), "terrain", kind));
                 };
                 registry::build_registered(PATH, params, |p| factory(p))?
             }

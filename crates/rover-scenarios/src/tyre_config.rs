@@ -74,10 +74,7 @@ impl TyreConfig {
             Self::Registered { model, params } => {
                 let registry = registry::current();
                 let Some(registered) = registry.tyre_model(model) else {
-                    return Err(ScenarioError::Invalid {
-                        path: format!("{path}.model"),
-                        message: format!("no tyre model {model:?} is registered in this program"),
-                    });
+                    return Err(registry::not_registered(format!("{path}.model"), "tyre model", model));
                 };
                 registry::build_registered(path, params, |p| (registered.build)(p))
             }
@@ -97,25 +94,11 @@ impl Serialize for TyreConfig {
 impl<'de> Deserialize<'de> for TyreConfig {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let mut table = Table::deserialize(deserializer)?;
-        let model = table.get("model").and_then(Value::as_str).map(str::to_owned);
-        let registered = registry::current();
-        if let Some(model) = model
-            && !TyreSpec::MODEL_NAMES.contains(&model.as_str())
+        let names = || registry::current().tyre_names();
+        if let Some(model) = registry::registered_tag(&mut table, "model", &TyreSpec::MODEL_NAMES, names, "model")
+            .map_err(D::Error::custom)?
         {
-            if registered.tyre_model(&model).is_some() {
-                table.remove("model");
-                return Ok(Self::Registered { model, params: table });
-            }
-            let names = registered.tyre_names();
-            if !names.is_empty() {
-                let builtin: Vec<String> = TyreSpec::MODEL_NAMES.iter().map(|n| format!("`{n}`")).collect();
-                let names: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-                return Err(D::Error::custom(format!(
-                    "unknown variant `{model}`, expected one of {}, or a registered model: {}",
-                    builtin.join(", "),
-                    names.join(", ")
-                )));
-            }
+            return Ok(Self::Registered { model, params: table });
         }
         TyreSpec::deserialize(Value::Table(table)).map(Self::Builtin).map_err(|e| D::Error::custom(e.message()))
     }

@@ -3,7 +3,7 @@
 
 use rover_actuator::{DcMotor, DcMotorParams};
 use rover_dynamics::InclinedPlane;
-use rover_friction::{SlipFriction, SlipModelParams, SlipWheel, TyreConditions, TyreModel};
+use rover_friction::{SlipFriction, SlipModelParams, TyreConditions, TyreModel};
 use rover_scenarios::registry::{ParamError, Registry};
 use rover_scenarios::{
     ControlStatus, Controller, Discard, FrictionKind, InputConfig, MotorConfig, ScenarioError, TerrainConfig,
@@ -78,13 +78,8 @@ fn install() {
         .friction("slip-again", |p, context| {
             let k_y = p.number_in("k_y", 0.9, "in (0, 1]", |v| v > 0.0 && v <= 1.0)?;
             let params = SlipModelParams { k_y, cog_height: context.cog_height, ..SlipModelParams::default() };
-            let wheels = context
-                .wheels
-                .iter()
-                .zip(context.tyres)
-                .map(|(&geometry, tyre)| SlipWheel { geometry, tyre: std::sync::Arc::clone(tyre) })
-                .collect();
-            let model = SlipFriction::new(wheels, params).map_err(|e| ParamError::new("k_y", e.to_string()))?;
+            let model =
+                SlipFriction::new(context.slip_wheels(), params).map_err(|e| ParamError::new("k_y", e.to_string()))?;
             Ok(Box::new(model) as Box<dyn rover_friction::Friction>)
         })
         .controller("hold-voltage", |p, context| {
@@ -100,13 +95,25 @@ fn install() {
 
 /// The straight line with `tyre` on every wheel, as a file would say it.
 fn with_tyre_table(tyre: &str) -> Result<rover_scenarios::Scenario, ScenarioError> {
+    on_every_wheel("tyre", tyre)
+}
+
+/// The straight line as a file, changed by `edit`, read back.
+fn straight_line_edited(edit: impl FnOnce(&mut toml::Table)) -> Result<rover_scenarios::Scenario, ScenarioError> {
     let text = to_toml(&builtin("straight-line").unwrap()).unwrap();
     let mut doc: toml::Table = text.parse().unwrap();
-    let tyre: toml::Table = tyre.parse().unwrap();
-    for wheel in doc["rover"]["wheels"].as_array_mut().unwrap() {
-        wheel.as_table_mut().unwrap().insert("tyre".into(), toml::Value::Table(tyre.clone()));
-    }
-    from_toml(&toml::to_string(&doc).unwrap(), "registered.toml")
+    edit(&mut doc);
+    from_toml(&toml::to_string(&doc).unwrap(), "edited.toml")
+}
+
+/// The straight line with the table `table` as every wheel's `key`.
+fn on_every_wheel(key: &str, table: &str) -> Result<rover_scenarios::Scenario, ScenarioError> {
+    let table: toml::Table = table.parse().unwrap();
+    straight_line_edited(|doc| {
+        for wheel in doc["rover"]["wheels"].as_array_mut().unwrap() {
+            wheel.as_table_mut().unwrap().insert(key.into(), toml::Value::Table(table.clone()));
+        }
+    })
 }
 
 #[test]
@@ -174,11 +181,10 @@ fn a_registered_controller_drives_a_file_scenario() {
 
 /// The straight line on the terrain table `terrain`, as a file would say it.
 fn on_terrain(terrain: &str) -> Result<rover_scenarios::Scenario, ScenarioError> {
-    let text = to_toml(&builtin("straight-line").unwrap()).unwrap();
-    let mut doc: toml::Table = text.parse().unwrap();
     let terrain: toml::Table = terrain.parse().unwrap();
-    doc["environment"].as_table_mut().unwrap().insert("terrain".into(), toml::Value::Table(terrain));
-    from_toml(&toml::to_string(&doc).unwrap(), "terrain.toml")
+    straight_line_edited(|doc| {
+        doc["environment"].as_table_mut().unwrap().insert("terrain".into(), toml::Value::Table(terrain));
+    })
 }
 
 #[test]
@@ -223,13 +229,7 @@ fn a_registered_terrains_bad_parameters_are_named_with_their_full_path() {
 
 /// The straight line with the motor table `motor` on every wheel.
 fn with_motor_table(motor: &str) -> Result<rover_scenarios::Scenario, ScenarioError> {
-    let text = to_toml(&builtin("straight-line").unwrap()).unwrap();
-    let mut doc: toml::Table = text.parse().unwrap();
-    let motor: toml::Table = motor.parse().unwrap();
-    for wheel in doc["rover"]["wheels"].as_array_mut().unwrap() {
-        wheel.as_table_mut().unwrap().insert("motor".into(), toml::Value::Table(motor.clone()));
-    }
-    from_toml(&toml::to_string(&doc).unwrap(), "motor.toml")
+    on_every_wheel("motor", motor)
 }
 
 #[test]

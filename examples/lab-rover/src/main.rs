@@ -26,7 +26,7 @@ use std::process::ExitCode;
 use anyhow::ensure;
 use nalgebra::Vector3;
 use rover_dynamics::Terrain;
-use rover_friction::{Friction, SlipFriction, SlipModelParams, SlipWheel, TyreConditions, TyreModel};
+use rover_friction::{Friction, SlipFriction, SlipModelParams, TyreConditions, TyreModel};
 use rover_scenarios::registry::toml::{Table, Value};
 use rover_scenarios::registry::{ControllerContext, FrictionContext, ParamError, Params, Registry};
 use rover_scenarios::{ControlStatus, Controller, InputConfig, Progress, SweepConfig, TerrainConfig, TyreConfig};
@@ -218,13 +218,7 @@ impl Controller for SpeedHold {
 fn isotropic_slip(p: &Params<'_>, context: &FrictionContext<'_>) -> Result<Box<dyn Friction>, ParamError> {
     let k_y = p.number_in("k_y", 1.0, "in (0, 1]", |v| v > 0.0 && v <= 1.0)?;
     let params = SlipModelParams { k_y, cog_height: context.cog_height, ..SlipModelParams::default() };
-    let wheels = context
-        .wheels
-        .iter()
-        .zip(context.tyres)
-        .map(|(&geometry, tyre)| SlipWheel { geometry, tyre: std::sync::Arc::clone(tyre) })
-        .collect();
-    Ok(Box::new(SlipFriction::new(wheels, params).map_err(|e| ParamError::new("k_y", e.to_string()))?))
+    Ok(Box::new(SlipFriction::new(context.slip_wheels(), params).map_err(|e| ParamError::new("k_y", e.to_string()))?))
 }
 
 /// The lab's registry: what its `rover` knows beside the built-ins.
