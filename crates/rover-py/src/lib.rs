@@ -115,66 +115,18 @@ impl Scenario {
     }
 }
 
-/// One step of a key path: a key or an array index.
-enum Step {
-    Key(String),
-    Index(usize),
-}
-
-/// `rover.wheels[0].tyre.mu_max` as its steps.
-fn steps(path: &str) -> PyResult<Vec<Step>> {
-    let bad = || PyKeyError::new_err(format!("{path}: not a key path (keys joined by dots, [k] for an index)"));
-    let mut out = Vec::new();
-    for part in path.split('.') {
-        let (key, mut rest) = part.split_once('[').map_or((part, ""), |(k, r)| (k, r));
-        if key.is_empty() {
-            return Err(bad());
-        }
-        out.push(Step::Key(key.to_owned()));
-        while !rest.is_empty() {
-            let (index, tail) = rest.split_once(']').ok_or_else(bad)?;
-            out.push(Step::Index(index.parse().map_err(|_| bad())?));
-            rest = tail.strip_prefix('[').unwrap_or(tail);
-            if !tail.is_empty() && !tail.starts_with('[') {
-                return Err(bad());
-            }
-        }
-    }
-    Ok(out)
-}
-
 fn missing(path: &str) -> PyErr {
     PyKeyError::new_err(format!("{path}: no such key in this scenario (`rover show` prints every key)"))
 }
 
+/// The value at `path` in a scenario document, through the library's key-path reader.
 fn navigate<'a>(doc: &'a toml::Table, path: &str) -> PyResult<&'a toml::Value> {
-    let mut steps = steps(path)?.into_iter();
-    let Some(Step::Key(first)) = steps.next() else { return Err(missing(path)) };
-    let mut value = doc.get(&first).ok_or_else(|| missing(path))?;
-    for step in steps {
-        value = match (step, value) {
-            (Step::Key(k), toml::Value::Table(t)) => t.get(&k),
-            (Step::Index(i), toml::Value::Array(a)) => a.get(i),
-            _ => None,
-        }
-        .ok_or_else(|| missing(path))?;
-    }
-    Ok(value)
+    rover_scenarios::value_at(doc, path).map_err(PyKeyError::new_err)?.ok_or_else(|| missing(path))
 }
 
+/// [`navigate`], to change.
 fn navigate_mut<'a>(doc: &'a mut toml::Table, path: &str) -> PyResult<&'a mut toml::Value> {
-    let mut steps = steps(path)?.into_iter();
-    let Some(Step::Key(first)) = steps.next() else { return Err(missing(path)) };
-    let mut value = doc.get_mut(&first).ok_or_else(|| missing(path))?;
-    for step in steps {
-        value = match (step, value) {
-            (Step::Key(k), toml::Value::Table(t)) => t.get_mut(&k),
-            (Step::Index(i), toml::Value::Array(a)) => a.get_mut(i),
-            _ => None,
-        }
-        .ok_or_else(|| missing(path))?;
-    }
-    Ok(value)
+    rover_scenarios::value_at_mut(doc, path).map_err(PyKeyError::new_err)?.ok_or_else(|| missing(path))
 }
 
 /// A scenario's simulation for your own control loop, in the pattern of MuJoCo's Python

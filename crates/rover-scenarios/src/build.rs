@@ -61,6 +61,10 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
     }
 
     let mut geometries = Vec::with_capacity(rover_config.wheels.len());
+    // Wheels with the same tyre share one instance, which the slip model then evaluates for
+    // all of them at once.
+    let mut tyres: Vec<Arc<dyn TyreModel>> = Vec::with_capacity(rover_config.wheels.len());
+    let mut distinct: Vec<(&TyreConfig, Arc<dyn TyreModel>)> = Vec::new();
     let mut builder = RoverBuilder::new(body)
         .damping(damping)
         .gravity(environment.gravity)
@@ -71,8 +75,16 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
         let geometry = WheelGeometry { x: wheel.x, y: wheel.y, radius: wheel.radius };
         geometry.validate().map_err(|e| at(&path, e))?;
         let motor = wheel.motor.build(&format!("{path}.motor"))?;
-        // Every tyre is validated, whichever model runs, so a file is valid or not as a whole.
-        wheel.tyre.build(&format!("{path}.tyre"))?;
+        // Every tyre is built, whichever model runs, so a file is valid or not as a whole.
+        let tyre = match distinct.iter().find(|(config, _)| **config == wheel.tyre) {
+            Some((_, tyre)) => Arc::clone(tyre),
+            None => {
+                let tyre = wheel.tyre.build(&format!("{path}.tyre"))?;
+                distinct.push((&wheel.tyre, Arc::clone(&tyre)));
+                tyre
+            }
+        };
+        tyres.push(tyre);
         geometries.push(geometry);
         builder = builder.wheel(geometry, motor);
     }
@@ -85,8 +97,8 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
         FrictionKind::Slip => {
             let wheels = geometries
                 .iter()
-                .zip(wheel_tyres(rover_config)?)
-                .map(|(&geometry, tyre)| SlipWheel { geometry, tyre })
+                .zip(&tyres)
+                .map(|(&geometry, tyre)| SlipWheel { geometry, tyre: Arc::clone(tyre) })
                 .collect();
             Box::new(SlipFriction::new(wheels, slip_params).map_err(|e| at("rover", e))?)
         }
@@ -105,13 +117,15 @@ pub fn prepare(scenario: &Scenario, kind: FrictionKind) -> Result<Prepared, Scen
             }
             Box::new(TorqueFriction::new(wheels, rover_config.torque).map_err(|e| at("rover.torque", e))?)
         }
-        FrictionKind::Registered(name) => registered_friction(name, rover_config, &geometries, environment.gravity)?,
+        FrictionKind::Registered(name) => {
+            registered_friction(name, rover_config, &geometries, &tyres, environment.gravity)?
+        }
     };
     // Every registered model's table is checked, whichever model runs, so a file is valid or
     // not as a whole.
     for name in rover_config.friction.keys() {
         if kind.name() != name {
-            registered_friction(name, rover_config, &geometries, environment.gravity)?;
+            registered_friction(name, rover_config, &geometries, &tyres, environment.gravity)?;
         }
     }
     let rover = builder.friction(friction).build().map_err(|e| at("rover", e))?;
@@ -171,23 +185,21 @@ fn registered_friction(
     name: &str,
     rover: &crate::config::RoverConfig,
     geometries: &[WheelGeometry],
+    tyres: &[Arc<dyn TyreModel>],
     gravity: f64,
 ) -> Result<Box<dyn Friction>, ScenarioError> {
     let path = format!("rover.friction.{name}");
     let registry = crate::registry::current();
     let Some(registered) = registry.friction_model(name) else {
+        let registered = registry.friction_names().join(", ");
         return Err(ScenarioError::Invalid {
             path,
-            message: format!(
-                "no friction model {name:?} is registered in this program (registered: {})",
-                crate::FrictionKind::names()[2..].join(", ")
-            ),
+            message: format!("no friction model {name:?} is registered in this program (registered: {registered})"),
         });
     };
-    let tyres = wheel_tyres(rover)?;
     let context = crate::registry::FrictionContext {
         wheels: geometries,
-        tyres: &tyres,
+        tyres,
         mass: rover.mass,
         cog_height: rover.cog_height,
         gravity,
@@ -195,25 +207,6 @@ fn registered_friction(
     let empty = toml::Table::new();
     let params = rover.friction.get(name).unwrap_or(&empty);
     crate::registry::build_registered(&path, params, |p| (registered.build)(p, &context))
-}
-
-/// Each wheel's tyre, built; wheels with the same tyre share one instance, which the slip
-/// model then evaluates for all of them at once.
-fn wheel_tyres(rover: &crate::config::RoverConfig) -> Result<Vec<Arc<dyn TyreModel>>, ScenarioError> {
-    let mut built: Vec<(&TyreConfig, Arc<dyn TyreModel>)> = Vec::new();
-    let mut tyres = Vec::with_capacity(rover.wheels.len());
-    for (k, w) in rover.wheels.iter().enumerate() {
-        let tyre = match built.iter().find(|(config, _)| **config == w.tyre) {
-            Some((_, tyre)) => Arc::clone(tyre),
-            None => {
-                let tyre = w.tyre.build(&format!("rover.wheels[{k}].tyre"))?;
-                built.push((&w.tyre, Arc::clone(&tyre)));
-                tyre
-            }
-        };
-        tyres.push(tyre);
-    }
-    Ok(tyres)
 }
 
 /// The number of control periods in `duration`, which must be a whole number of them.
@@ -241,10 +234,7 @@ fn registered_controller(
 ) -> Result<Box<dyn Controller>, ScenarioError> {
     let registry = crate::registry::current();
     let Some(factory) = registry.controller_factory(kind) else {
-        return Err(ScenarioError::Invalid {
-            path: "input.kind".into(),
-            message: format!("no controller {kind:?} is registered in this program"),
-        });
+        return Err(crate::registry::not_registered("input.kind".into(), "controller", kind));
     };
     let context = crate::registry::ControllerContext { rover, control_period };
     crate::registry::build_registered("input", params, |p| factory(p, &context))

@@ -49,6 +49,7 @@ pub use controller::{AutopilotController, ControlStatus, Controller, Progress};
 pub use error::ScenarioError;
 pub use input::VoltageSchedule;
 pub use motor_config::MotorConfig;
+pub use parse::{value_at, value_at_mut};
 pub use run::{
     Discard, FinalState, MOVING_SPEED, RunObserver, RunSummary, TURNING_YAW_RATE, run, run_prepared, true_nav_state,
 };

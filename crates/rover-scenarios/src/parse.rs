@@ -235,6 +235,43 @@ fn get<'a>(doc: &'a Table, path: &[Segment]) -> Option<&'a Value> {
     Some(value)
 }
 
+/// The value at `path` in `doc`, to change.
+fn get_mut<'a>(doc: &'a mut Table, path: &[Segment]) -> Option<&'a mut Value> {
+    let (first, rest) = path.split_first()?;
+    let Segment::Key(key) = first else { return None };
+    let mut value = doc.get_mut(key)?;
+    for segment in rest {
+        value = match (segment, value) {
+            (Segment::Key(key), Value::Table(table)) => table.get_mut(key)?,
+            (Segment::Index(index), Value::Array(array)) => array.get_mut(*index)?,
+            _ => return None,
+        };
+    }
+    Some(value)
+}
+
+/// The key path `path` (`rover.wheels[0].tyre.mu_max`, as errors print them), or why it is not one.
+fn parsed(path: &str) -> Result<Vec<Segment>, String> {
+    segments_of(path).ok_or_else(|| format!("{path}: not a key path (keys joined by dots, [k] for an index)"))
+}
+
+/// The value at the key path `path` of a scenario document (`rover.wheels[0].tyre.mu_max`,
+/// written as errors print paths): `Ok(None)` when the document has no such key.
+///
+/// # Errors
+/// When `path` is not a key path.
+pub fn value_at<'a>(doc: &'a Table, path: &str) -> Result<Option<&'a Value>, String> {
+    Ok(get(doc, &parsed(path)?))
+}
+
+/// [`value_at`], to change.
+///
+/// # Errors
+/// When `path` is not a key path.
+pub fn value_at_mut<'a>(doc: &'a mut Table, path: &str) -> Result<Option<&'a mut Value>, String> {
+    Ok(get_mut(doc, &parsed(path)?))
+}
+
 /// Where `path` is in `text`: its key (for `key`) or its value.
 fn span_of(text: &str, path: &[Segment], key: bool) -> Option<Range<usize>> {
     let root = DeTable::parse(text).ok()?;
