@@ -32,6 +32,8 @@ state=$(realpath -m "${ROVER_SLURM_DIR:-/var/tmp/rover-slurm}")
 port=${ROVER_SLURM_PORT:-6917}
 wait_s=${ROVER_SLURM_TIMEOUT:-60}
 conf=$state/etc/slurm.conf
+# The port in the name tells two such clusters apart; jobs carry it in SLURM_CLUSTER_NAME.
+cluster=rover-local-$port
 sock=$state/munge-socket/munge.socket
 marker=$state/.rover-slurm-local
 export SLURM_CONF=$conf
@@ -58,9 +60,11 @@ named() {
   return 0
 }
 
-# PIDs of live processes named $1 (munged, slurmctld, slurmd, slurmstepd) that are ours.
+# PIDs of live processes named $1 (munged, slurmctld, slurmd, slurmstepd) that are ours;
+# for $1 = jobs, the processes of this cluster's jobs.
 ours() {
   local name=$1 pid d
+  [ "$name" != jobs ] || { job_processes; return 0; }
   for pid in $(named "$name"); do
     d=/proc/$pid
     if [[ $(tr '\0' ' ' 2>/dev/null <"$d/cmdline") == *"$state/"* ]] ||
@@ -106,20 +110,39 @@ show_logs() {
   done
 }
 
-# SIGTERM, then SIGKILL after 15 s, to every process of ours named $1.
+# Processes of this cluster's jobs (Slurm sets SLURM_CLUSTER_NAME and SLURMD_NODENAME in
+# a job's environment), other than this script and its callers: normally ended by scancel,
+# but left behind when a slurmd or slurmstepd was killed under a running job.
+job_processes() {
+  local d pid env skip=" $$ " p=$$ st
+  while [ "$p" -gt 1 ] && read -r st 2>/dev/null <"/proc/$p/stat"; do
+    st=${st##*) }; p=$(cut -d' ' -f2 <<<"$st"); skip+="$p "
+  done
+  for d in /proc/[0-9]*; do
+    pid=${d#/proc/}
+    [[ $skip == *" $pid "* ]] && continue
+    mapfile -d '' -t env 2>/dev/null <"$d/environ" || continue
+    [[ " ${env[*]} " == *" SLURM_CLUSTER_NAME=$cluster "* && " ${env[*]} " == *" SLURMD_NODENAME=localhost "* ]] &&
+      echo "$pid"
+  done
+  return 0
+}
+
+# SIGTERM, then SIGKILL after $2 seconds (default 15), to every process of ours named $1
+# (or to this cluster's job processes, for $1 = jobs).
 kill_ours() {
-  local name=$1 pids i
+  local name=$1 grace=${2:-15} pids i
   pids=$(ours "$name" | tr '\n' ' ')
   [ -n "${pids// /}" ] || return 0
   say "stopping $name (pid ${pids% })"
   # shellcheck disable=SC2086 # a list of pids
   kill -TERM $pids 2>/dev/null || true
-  for ((i = 0; i < 30; i++)); do
+  for ((i = 0; i < grace * 2; i++)); do
     [ -z "$(ours "$name")" ] && return 0
     sleep 0.5
   done
   pids=$(ours "$name" | tr '\n' ' ')
-  say "$name did not stop in 15 s: SIGKILL to ${pids% }"
+  say "$name did not stop in $grace s: SIGKILL to ${pids% }"
   # shellcheck disable=SC2086
   kill -KILL $pids 2>/dev/null || true
   for ((i = 0; i < 10; i++)); do
@@ -130,7 +153,8 @@ kill_ours() {
 }
 
 # Stops everything of ours: the cluster's jobs first (while the controller answers), then
-# the daemons from the top down, and with them any job step left by a killed slurmd.
+# the daemons from the top down, and with them any job step or job process left by a
+# killed slurmd.
 stop_all() {
   local jobs i
   if [ -n "$(ours slurmctld)" ] && [ -e "$conf" ]; then
@@ -139,14 +163,18 @@ stop_all() {
       say "cancelling jobs ${jobs% }"
       # shellcheck disable=SC2086
       timeout 10 scancel $jobs 2>/dev/null || true
+      # Only a live slurmd ends the jobs' processes; without one they are killed below.
       for ((i = 0; i < 20; i++)); do
+        [ -n "$(ours slurmd)" ] || break
         [ -z "$(timeout 10 squeue -h -o %A 2>/dev/null || true)" ] && break
         sleep 0.5
       done
     fi
   fi
   kill_ours slurmd
-  kill_ours slurmstepd
+  # Without their slurmd, job steps ignore SIGTERM: a short grace.
+  kill_ours slurmstepd 3
+  kill_ours jobs 3
   kill_ours slurmctld
   kill_ours munged
   rm -f "$state"/pids/*.pid
@@ -201,7 +229,7 @@ write_config() {
   done
   cat >"$conf" <<EOF
 # Written by scripts/slurm-local.sh: a single-node Slurm for tests; removed by its 'stop'.
-ClusterName=rover-local
+ClusterName=$cluster
 SlurmctldHost=localhost
 SlurmctldPort=$port
 SlurmdPort=$((port + 1))
@@ -325,7 +353,7 @@ start() {
     return 0
   fi
   # Anything of ours that is there is left over from an earlier run: clear it.
-  if [ -n "$(ours munged)$(ours slurmctld)$(ours slurmd)$(ours slurmstepd)" ] || [ -e "$state" ]; then
+  if [ -n "$(ours munged)$(ours slurmctld)$(ours slurmd)$(ours slurmstepd)$(ours jobs)" ] || [ -e "$state" ]; then
     say "clearing a previous run's daemons and state in $state"
     stop_all
     remove_state
@@ -359,7 +387,7 @@ start() {
 
 stop() {
   local n p
-  if [ -z "$(ours munged)$(ours slurmctld)$(ours slurmd)$(ours slurmstepd)" ] && [ ! -e "$state" ]; then
+  if [ -z "$(ours munged)$(ours slurmctld)$(ours slurmd)$(ours slurmstepd)$(ours jobs)" ] && [ ! -e "$state" ]; then
     say "not running"
   else
     stop_all
