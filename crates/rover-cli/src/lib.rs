@@ -5,6 +5,7 @@
 
 mod curve_command;
 mod soil_cmd;
+mod study_cmd;
 mod tyre_cmd;
 
 use std::path::PathBuf;
@@ -77,6 +78,36 @@ enum Command {
         /// finished are kept and read back, the rest are run.
         #[arg(long, conflicts_with = "force")]
         resume: bool,
+        /// Monte Carlo studies: run only shard K of N (samples i with i % N == K - 1) and
+        /// write DIR/NAME/FRICTION/parts/part-K-of-N.json for `rover merge`. Without it, a
+        /// Slurm array task's SLURM_ARRAY_TASK_ID, _MIN and _COUNT give the shard.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Monte Carlo studies in a Kubernetes Indexed Job: N shards, this one from
+        /// JOB_COMPLETION_INDEX (0-based).
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<usize>,
+        /// Monte Carlo studies: also write each run's time series,
+        /// DIR/NAME/FRICTION/timeseries/sample_NNNNNN.csv.
+        #[arg(long)]
+        timeseries: bool,
+    },
+    /// Merge the part files of a sharded Monte Carlo study into OUT: exactly the files the
+    /// unsharded run writes (samples.csv, aggregate.json, report.html, figures/). Refuses
+    /// parts of different studies, duplicates and missing samples, naming them.
+    #[command(after_help = EXIT_CODES)]
+    Merge {
+        /// Folder of the merged results.
+        out: PathBuf,
+        /// The part files (DIR/parts/part-*.json).
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Replace merged results already in OUT.
+        #[arg(long)]
+        force: bool,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Print (CSV), compare or plot the friction curves of the tyre models.
     Tyre(tyre_cmd::TyreArgs),
@@ -285,10 +316,15 @@ impl rover_report::Progress for Bar {
 
 /// A progress bar of `total` steps on a terminal, unless `quiet`; nothing otherwise.
 fn progress_bar(quiet: bool, total: u64) -> Bar {
+    progress_bar_with(quiet, total, "{bar:40} {pos}/{len} {elapsed} {msg}")
+}
+
+/// [`progress_bar`] with indicatif's `template`.
+fn progress_bar_with(quiet: bool, total: u64, template: &str) -> Bar {
     use std::io::IsTerminal;
     Bar((!quiet && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(total);
-        if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}") {
+        if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
             bar.set_style(style);
         }
         bar
@@ -335,6 +371,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
         Command::Compare { scenario, friction, tyre, out, force, quiet } => {
             Ok(compare(&scenario, &friction, &tyre, &out, force, quiet))
         }
+        Command::Merge { out, parts, force, quiet } => study_cmd::merge_parts(&out, &parts, force, quiet),
         Command::List => {
             println!("paper");
             for name in BUILTIN_NAMES {
@@ -349,9 +386,31 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
         Command::Run { scenario, out, quiet, quick, force, resume, .. } if scenario == "paper" => {
             Ok(run_paper(&out, quiet, quick, force, resume))
         }
-        Command::Run { scenario: argument, friction, out, quiet, force, resume, .. } => {
+        Command::Run { scenario: argument, friction, out, quiet, force, resume, shard, shards, timeseries, .. } => {
             let scenario = load_scenario(&argument, true)?;
             let name = results_name(&argument, &scenario);
+            if scenario.monte_carlo.is_some() {
+                let request = study_cmd::StudyRequest {
+                    argument: &argument,
+                    name: &name,
+                    friction_name: friction.name(),
+                    kinds: friction.kinds(),
+                    out: &out,
+                    quiet,
+                    force,
+                    resume,
+                    shard: shard.as_deref(),
+                    shards,
+                    timeseries,
+                };
+                return study_cmd::run(&scenario, &request);
+            }
+            if shard.is_some() || shards.is_some() || timeseries {
+                return Err(ScenarioError::Invalid {
+                    path: "--shard, --shards, --timeseries".into(),
+                    message: "apply to Monte Carlo studies (a scenario with a [monte_carlo] table) only".into(),
+                });
+            }
             // Validate every requested model (and sweep point) before anything is run or written.
             for &kind in friction.kinds() {
                 validate(&scenario, kind).map_err(|e| locate(e, &argument))?;

@@ -13,7 +13,7 @@ pub(crate) struct FigureEntry<'a> {
     pub svg: String,
 }
 
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
@@ -47,7 +47,7 @@ fn claims_table(html: &mut String, claims: &[&Claim]) {
     html.push_str("</table>\n");
 }
 
-fn figure(html: &mut String, f: &FigureEntry<'_>) {
+pub(crate) fn figure(html: &mut String, f: &FigureEntry<'_>) {
     let _ = writeln!(
         html,
         "<figure id=\"{0}\">{1}<figcaption>{2} (<a href=\"figures/{0}.png\">PNG</a>, <a href=\"figures/{0}.svg\">SVG</a>)</figcaption></figure>",
@@ -58,7 +58,7 @@ fn figure(html: &mut String, f: &FigureEntry<'_>) {
 }
 
 /// A number for tables, `-` when not a number.
-fn number(value: f64, decimals: usize) -> String {
+pub(crate) fn number(value: f64, decimals: usize) -> String {
     if value.is_finite() { format!("{value:.decimals$}") } else { "-".into() }
 }
 
@@ -135,7 +135,7 @@ fn soil_section(html: &mut String, soil: &SoilSection<'_>, quick: bool) {
     html.push_str("</table>\n");
 }
 
-const HEADER: &str = "<tr><th>run</th><th>friction</th><th>completed</th><th>time (s)</th><th>waypoints</th><th>max cross-track (m)</th><th>max sideslip (deg)</th><th>slip turning</th><th>slip straight</th><th>energy (J)</th><th>rhs evaluations</th><th>failure</th></tr>\n";
+pub(crate) const HEADER: &str = "<tr><th>run</th><th>friction</th><th>completed</th><th>time (s)</th><th>waypoints</th><th>max cross-track (m)</th><th>max sideslip (deg)</th><th>slip turning</th><th>slip straight</th><th>energy (J)</th><th>rhs evaluations</th><th>failure</th></tr>\n";
 
 fn summary_row(html: &mut String, label: &str, s: &RunSummary) {
     let waypoints =
@@ -167,9 +167,7 @@ pub(crate) fn report(
     quick: bool,
 ) -> String {
     let mut html = String::with_capacity(4 << 20);
-    html.push_str(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Friction modelling with slip: reproduced results</title>\n<style>\nbody{font-family:sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}\ntable{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left}th{background:#eee}\nfigure{margin:2em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic}\n.agrees{background:#e3f4e3}.partly{background:#fff4d6}.differs{background:#fbe0e0}\n</style></head><body>\n",
-    );
+    html.push_str(&page_head("Friction modelling with slip: reproduced results"));
     html.push_str("<h1>Friction modelling with slip for planetary exploration rovers: results reproduced</h1>\n");
     html.push_str("<p>Every scenario of the paper's section IV on the reference Lynxmotion rover, with the slip model and the torque model. Time series and summaries are in the folders beside this file; the model and its choices are documented in <code>docs/model.md</code> of the repository. A last section asks the same questions of the soil model, beyond the paper.</p>\n");
     if quick {
@@ -197,6 +195,14 @@ pub(crate) fn report(
     soil_section(&mut html, soil, quick);
     html.push_str("</body></html>\n");
     html
+}
+
+/// The page's head and style, shared by every report page.
+pub(crate) fn page_head(title: &str) -> String {
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n<style>\nbody{{font-family:sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}}\ntable{{border-collapse:collapse;margin:1em 0;font-size:0.9em}}td,th{{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left}}th{{background:#eee}}\nfigure{{margin:2em 0}}figure svg{{max-width:100%;height:auto}}figcaption{{font-style:italic}}\n.agrees{{background:#e3f4e3}}.partly{{background:#fff4d6}}.differs{{background:#fbe0e0}}\n</style></head><body>\n",
+        escape(title)
+    )
 }
 
 /// Inline SVG must not carry an XML declaration.

@@ -20,6 +20,7 @@ pub mod curves;
 mod error;
 pub mod figures;
 mod html;
+pub mod monte_carlo;
 mod record;
 pub mod soil;
 mod validation;

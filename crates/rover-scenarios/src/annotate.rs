@@ -62,6 +62,14 @@ const TABLES: &[(&str, &str)] = &[
     ("input.autopilot.heading_gains", "PD(+I) on the wrapped heading error (V per rad)."),
     ("input.autopilot.noise", "Seeded Gaussian navigation noise (absent: ideal navigation)."),
     ("sweep", "Run once per slope from_deg..=to_deg, on a plane rising towards uphill_deg."),
+    (
+        "monte_carlo",
+        "A Monte Carlo study: one run per sample of the fields below (docs/monte-carlo.md); rover run writes samples.csv, aggregate.json and report.html.",
+    ),
+    (
+        "monte_carlo.vary",
+        "A varied field: a key path (rover show prints them; [*] for every element) and its distribution.",
+    ),
 ];
 
 /// Trailing comments, keyed by `table.key` (array indices dropped).
@@ -217,6 +225,22 @@ const KEYS: &[(&str, &str)] = &[
     ("sweep.to_deg", "deg, last slope, >= from_deg, below 90"),
     ("sweep.step_deg", "deg, > 0"),
     ("sweep.uphill_deg", "deg from north, clockwise"),
+    ("monte_carlo.samples", ">= 1: runs (sobol: base rows, samples * (fields + 2) runs)"),
+    ("monte_carlo.seed", "integer in 0..2^63: sample i's values depend only on the seed and i"),
+    ("monte_carlo.sampling", "random | latin-hypercube | sobol (adds Sobol indices)"),
+    ("monte_carlo.bootstrap", ">= 1: resamples for the Sobol indices' intervals"),
+    ("monte_carlo.vary.path", "key path of a numeric field, e.g. rover.wheels[*].tyre.mu_max"),
+    (
+        "monte_carlo.vary.distribution",
+        "uniform (low, high) | normal (mean, sd) | lognormal (mu, sigma) | choice (values)",
+    ),
+    ("monte_carlo.vary.low", "uniform: smallest value; normal, lognormal: optional truncation"),
+    ("monte_carlo.vary.high", "uniform: largest value; normal, lognormal: optional truncation"),
+    ("monte_carlo.vary.mean", "normal: mean, a valid value of the field"),
+    ("monte_carlo.vary.sd", "normal: standard deviation, > 0 (truncated to the field's valid range)"),
+    ("monte_carlo.vary.mu", "lognormal: mean of ln(value); exp(mu) is the median"),
+    ("monte_carlo.vary.sigma", "lognormal: standard deviation of ln(value), > 0"),
+    ("monte_carlo.vary.values", "choice: the values, equally likely"),
 ];
 
 /// The comment of the key at `path` (array indices are dropped: `rover.wheels[2].radius`

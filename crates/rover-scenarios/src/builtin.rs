@@ -9,8 +9,15 @@ use crate::config::{
 };
 
 /// Names of the built-in scenarios.
-pub const BUILTIN_NAMES: [&str; 6] =
-    ["straight-line", "serpentine-2d", "serpentine-3d", "slope-sweep", "sand-trap", "soil-slope-sweep"];
+pub const BUILTIN_NAMES: [&str; 7] = [
+    "straight-line",
+    "serpentine-2d",
+    "serpentine-3d",
+    "slope-sweep",
+    "sand-trap",
+    "soil-slope-sweep",
+    "serpentine-mc",
+];
 
 /// The built-in scenario `name`.
 ///
@@ -24,6 +31,7 @@ pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
         "slope-sweep" => Ok(slope_sweep()),
         "sand-trap" => Ok(sand_trap()),
         "soil-slope-sweep" => Ok(soil_slope_sweep()),
+        "serpentine-mc" => Ok(serpentine_mc()),
         _ => Err(ScenarioError::unknown_scenario(name, &BUILTIN_NAMES)),
     }
 }
@@ -42,6 +50,7 @@ pub fn straight_line() -> Scenario {
         rover: reference_rover(),
         start: StartConfig::default(),
         sweep: None,
+        monte_carlo: None,
         input: InputConfig::VoltageSchedule {
             segments: table_one
                 .iter()
@@ -80,6 +89,7 @@ pub fn serpentine_2d() -> Scenario {
         start: StartConfig::default(),
         input: InputConfig::Autopilot { waypoints: serpentine_waypoints(), autopilot: AutopilotConfig::default() },
         sweep: None,
+        monte_carlo: None,
     }
 }
 
@@ -161,5 +171,41 @@ pub fn soil_slope_sweep() -> Scenario {
         autopilot: AutopilotConfig::default(),
     };
     scenario.sweep = Some(SweepConfig { from_deg: 0.0, to_deg: 30.0, step_deg: 5.0, uphill_deg: 0.0 });
+    scenario
+}
+
+/// The mission planner's question of section IV-C: how likely is the serpentine across a
+/// slope to reach every waypoint when the slope, the tyres' peak friction, the mass and the
+/// height of the centre of gravity are uncertain, and which of them matters most? 200
+/// Latin-hypercube samples of the serpentine on a plane rising to the east: slope uniform
+/// from 5 to 25 degrees, `mu_max` of every wheel normal around 0.8 (sd 0.15, truncated to
+/// its valid range), the mass log-normal around the reference's 2.148 kg (10 %), and the
+/// CoG height uniform from 0.06 to 0.12 m.
+#[must_use]
+pub fn serpentine_mc() -> Scenario {
+    use crate::monte_carlo::{MonteCarloConfig, Sampling, VaryConfig};
+    let mut scenario = serpentine_3d();
+    scenario.name = "serpentine-mc".into();
+    scenario.description = "Monte Carlo: the serpentine across a 5-25 degree slope with uncertain friction, mass and \
+                            CoG height; the probability of reaching every waypoint and what matters most"
+        .into();
+    scenario.monte_carlo = Some(MonteCarloConfig {
+        samples: 200,
+        seed: 20_261_222,
+        sampling: Sampling::LatinHypercube,
+        bootstrap: 1000,
+        vary: vec![
+            VaryConfig::Uniform { path: "environment.terrain.slope_deg".into(), low: 5.0, high: 25.0 },
+            VaryConfig::Normal {
+                path: "rover.wheels[*].tyre.mu_max".into(),
+                mean: 0.8,
+                sd: 0.15,
+                low: None,
+                high: None,
+            },
+            VaryConfig::Lognormal { path: "rover.mass".into(), mu: 2.148_f64.ln(), sigma: 0.1, low: None, high: None },
+            VaryConfig::Uniform { path: "rover.cog_height".into(), low: 0.06, high: 0.12 },
+        ],
+    });
     scenario
 }

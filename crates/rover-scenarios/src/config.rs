@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use rover_actuator::DcMotorParams;
 
+use crate::monte_carlo::MonteCarloConfig;
 use crate::motor_config::MotorConfig;
 use rover_friction::{SlipModelParams, TorqueModelParams};
 
@@ -39,6 +40,9 @@ pub struct Scenario {
     /// Optional: run the scenario once per slope angle instead of once.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepConfig>,
+    /// Optional: run the scenario once per sample of uncertain fields (`docs/monte-carlo.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<MonteCarloConfig>,
 }
 
 /// A parameter study: the scenario on an inclined plane at each slope of a range.

@@ -27,6 +27,7 @@ pub mod fuzz;
 mod input;
 mod input_config;
 pub mod interrupt;
+pub mod monte_carlo;
 mod motor_config;
 pub mod output;
 mod parse;
@@ -43,7 +44,8 @@ use std::path::Path;
 
 pub use build::{FrictionKind, Prepared, prepare};
 pub use builtin::{
-    BUILTIN_NAMES, builtin, serpentine_2d, serpentine_3d, serpentine_waypoints, slope_sweep, straight_line,
+    BUILTIN_NAMES, builtin, serpentine_2d, serpentine_3d, serpentine_mc, serpentine_waypoints, slope_sweep,
+    straight_line,
 };
 pub use config::*;
 pub use controller::{AutopilotController, ControlStatus, Controller, Progress};
@@ -161,6 +163,10 @@ pub fn ensure_output_dir(dir: &Path) -> Result<(), ScenarioError> {
 pub fn validate(scenario: &Scenario, kind: FrictionKind) -> Result<(), ScenarioError> {
     // A sweep replaces the terrain at each point; the scenario's own is checked all the same.
     prepare(scenario, kind)?;
+    if scenario.monte_carlo.is_some() {
+        // Every field's range; each sample is built before its study runs.
+        return monte_carlo::Study::new(scenario, kind).map(|_| ());
+    }
     match &scenario.sweep {
         None => Ok(()),
         Some(sweep) => {
@@ -195,6 +201,12 @@ pub fn run_to_dir_with(
     resume: bool,
     done: &(dyn Fn(f64) + Sync),
 ) -> Result<RunOutcome, ScenarioError> {
+    if scenario.monte_carlo.is_some() {
+        return Err(ScenarioError::Invalid {
+            path: "monte_carlo".into(),
+            message: "a Monte Carlo study runs with monte_carlo::run_study (rover run FILE), not as one run".into(),
+        });
+    }
     if scenario.sweep.is_some() {
         return sweep::run_sweep_with(scenario, kind, dir, resume, done).map(RunOutcome::Sweep);
     }

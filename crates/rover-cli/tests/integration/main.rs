@@ -2,6 +2,7 @@
 //! test binary so that the suite builds and links once per crate.
 
 mod cli;
+mod monte_carlo;
 mod soil;
 mod soil_input;
 mod soil_scenarios;

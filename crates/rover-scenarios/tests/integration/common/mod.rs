@@ -29,6 +29,15 @@ pub fn coverage_scenarios() -> Vec<(String, Scenario)> {
         s.duration = 1.0;
         s
     };
+    // A study with every kind of distribution (the built-in has all but a choice).
+    let mut s = builtin("serpentine-mc").unwrap();
+    if let Some(study) = s.monte_carlo.as_mut() {
+        study.vary.push(rover_scenarios::monte_carlo::VaryConfig::Choice {
+            path: "rover.slip.max_load_iterations".into(),
+            values: vec![20.0, 50.0],
+        });
+    }
+    out.push(("serpentine-mc with a choice".into(), s));
     for label in rover_friction::TyreSpec::MODEL_NAMES.iter().copied().chain(["burckhardt:snow", "magic-formula:wet"]) {
         let mut s = straight();
         s.rover.wheels[2].tyre = tyre_spec_from_label(label).unwrap().into();

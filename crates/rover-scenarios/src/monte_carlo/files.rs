@@ -1,0 +1,388 @@
+//! Running a study and its files: `samples.csv` (one row per run) and `aggregate.json` in
+//! the result folder; with a shard, `parts/part-K-of-N.json` instead, which `rover merge`
+//! turns into exactly the files of the unsharded run. Every run's row goes to a journal
+//! as it finishes, so that `--resume` continues an interrupted study (or shard) where it
+//! stopped. Formats: `docs/monte-carlo.md`.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{BufRead, BufReader, Write as _};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::aggregate::{Aggregate, aggregate};
+use super::shard::Shard;
+use super::{SampleRow, Study, matrix_name};
+use crate::output::{AtomicFile, TimeseriesWriter, io_error, push_number};
+use crate::run::Discard;
+use crate::{FrictionKind, ScenarioError};
+
+/// The `format` of part files.
+pub const PART_FORMAT: &str = "rover-monte-carlo-part/1";
+
+/// The summary columns of `samples.csv`, after the sample index and the varied fields.
+pub const SUMMARY_COLUMNS: [&str; 11] = [
+    "completed",
+    "time_s",
+    "waypoints_reached",
+    "waypoints_total",
+    "max_cross_track_m",
+    "max_sideslip_deg",
+    "mean_slip_turning",
+    "mean_slip_straight",
+    "supply_energy_j",
+    "load_unconverged_steps",
+    "failure",
+];
+
+/// A shard's results (`parts/part-K-of-N.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Part {
+    /// [`PART_FORMAT`].
+    pub format: String,
+    /// The study's hash ([`Study::hash`]).
+    pub scenario_hash: String,
+    /// Friction model.
+    pub friction: String,
+    /// Runs of the whole study.
+    pub runs: usize,
+    /// This shard, from 1.
+    pub shard: usize,
+    /// Number of shards.
+    pub shards: usize,
+    /// The scenario file, canonical (from which `rover merge` plans the study again).
+    pub scenario_toml: String,
+    /// This shard's rows, by sample.
+    pub rows: Vec<SampleRow>,
+}
+
+/// How to run a study.
+pub struct StudyOptions<'a> {
+    /// Only this shard's samples (and a part file instead of the results).
+    pub shard: Option<Shard>,
+    /// Keep the rows a journal holds from an interrupted run and run only the rest.
+    pub resume: bool,
+    /// Write each run's time series to `timeseries/sample_NNNNNN.csv`.
+    pub timeseries: bool,
+    /// Called with each sample as it finishes.
+    pub done: &'a (dyn Fn(usize) + Sync),
+}
+
+/// What [`run_study`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StudyOutcome {
+    /// The whole study: `samples.csv` and `aggregate.json`, and the rows.
+    Complete {
+        /// Every run, by sample.
+        rows: Vec<SampleRow>,
+        /// The aggregate.
+        aggregate: Box<Aggregate>,
+    },
+    /// A shard's part file.
+    Part {
+        /// Its path.
+        path: PathBuf,
+        /// Its rows.
+        rows: Vec<SampleRow>,
+    },
+}
+
+/// Runs `study` (or its shard) into `dir`. Every sample's scenario is built, and so checked,
+/// before anything runs.
+///
+/// # Errors
+/// Input errors (nothing written), I/O errors and run errors; an interruption leaves the
+/// journal of the finished runs for `resume`.
+pub fn run_study(study: &Study, dir: &Path, options: &StudyOptions<'_>) -> Result<StudyOutcome, ScenarioError> {
+    let samples: Vec<usize> = match options.shard {
+        Some(shard) => shard.samples(study.runs()).collect(),
+        None => (0..study.runs()).collect(),
+    };
+    samples.par_iter().try_for_each(|&sample| study.scenario(sample).map(|_| ()))?;
+    let folder = match options.shard {
+        Some(_) => dir.join("parts"),
+        None => dir.to_path_buf(),
+    };
+    fs::create_dir_all(&folder).map_err(|e| io_error(&folder, e))?;
+    if options.timeseries {
+        fs::create_dir_all(dir.join("timeseries")).map_err(|e| io_error(dir, e))?;
+    }
+    let journal_path = journal_path(dir, options.shard);
+    let mut kept = if options.resume { read_journal(&journal_path, study.hash()) } else { BTreeMap::new() };
+    kept.retain(|sample, _| samples.binary_search(sample).is_ok());
+    let journal = Mutex::new(Journal::open(&journal_path, study.hash(), &kept)?);
+    let todo: Vec<usize> = samples.iter().copied().filter(|s| !kept.contains_key(s)).collect();
+    for &sample in kept.keys() {
+        (options.done)(sample);
+    }
+    let fresh = todo
+        .par_iter()
+        .map(|&sample| {
+            let row = if options.timeseries {
+                let path = dir.join("timeseries").join(format!("sample_{sample:06}.csv"));
+                let mut writer = TimeseriesWriter::create(&path)?;
+                let row = study.run(sample, &mut writer)?;
+                writer.finish()?;
+                row
+            } else {
+                study.run(sample, &mut Discard)?
+            };
+            journal.lock().map_err(|_| poisoned(&journal_path))?.append(&row)?;
+            (options.done)(sample);
+            Ok(row)
+        })
+        .collect::<Result<Vec<_>, ScenarioError>>()?;
+    drop(journal);
+    let mut rows: Vec<SampleRow> = kept.into_values().chain(fresh).collect();
+    rows.sort_by_key(|r| r.sample);
+    let outcome = match options.shard {
+        Some(shard) => {
+            let path = folder.join(shard.file_name());
+            let part = Part {
+                format: PART_FORMAT.into(),
+                scenario_hash: study.hash().into(),
+                friction: study.kind().name().into(),
+                runs: study.runs(),
+                shard: shard.index,
+                shards: shard.count,
+                scenario_toml: study.scenario_toml().into(),
+                rows,
+            };
+            write_json(&path, &part)?;
+            StudyOutcome::Part { path, rows: part.rows }
+        }
+        None => {
+            let aggregate = write_results(dir, study, &rows)?;
+            StudyOutcome::Complete { rows, aggregate: Box::new(aggregate) }
+        }
+    };
+    // Results are in place: the journal has done its job.
+    let _ = fs::remove_file(&journal_path);
+    Ok(outcome)
+}
+
+/// Where the journal of the study (or shard) in `dir` is.
+#[must_use]
+pub fn journal_path(dir: &Path, shard: Option<Shard>) -> PathBuf {
+    match shard {
+        Some(shard) => dir.join("parts").join(format!(".{}.journal", shard.file_name())),
+        None => dir.join(".samples.journal"),
+    }
+}
+
+/// The finished runs the journal in `dir` holds (after an interruption).
+#[must_use]
+pub fn journal_rows(dir: &Path, shard: Option<Shard>) -> usize {
+    let Ok(file) = fs::File::open(journal_path(dir, shard)) else { return 0 };
+    let rows = BufReader::new(file).lines().map_while(Result::ok).filter(|l| l.ends_with('}')).count();
+    rows.saturating_sub(1)
+}
+
+/// Writes `samples.csv` and `aggregate.json` of the complete study into `dir`.
+///
+/// # Errors
+/// [`ScenarioError::Io`].
+pub fn write_results(dir: &Path, study: &Study, rows: &[SampleRow]) -> Result<Aggregate, ScenarioError> {
+    fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+    let aggregate = aggregate(study, rows);
+    let path = dir.join("samples.csv");
+    let mut file = AtomicFile::create(&path)?;
+    file.writer().write_all(samples_csv(study, rows).as_bytes()).map_err(|e| io_error(&path, e))?;
+    file.commit()?;
+    write_json(&dir.join("aggregate.json"), &aggregate)?;
+    Ok(aggregate)
+}
+
+/// The text of `samples.csv`.
+#[must_use]
+pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
+    let sobol = study.config().sampling == super::Sampling::Sobol;
+    let soil = !rows.is_empty() && rows.iter().all(|r| r.summary.soil.is_some());
+    let mut header: Vec<String> = vec!["sample".into()];
+    if sobol {
+        header.push("matrix".into());
+    }
+    header.extend(study.labels().iter().map(|l| csv_field(l)));
+    let (last, before) = SUMMARY_COLUMNS.split_last().unwrap_or((&"failure", &[]));
+    header.extend(before.iter().map(ToString::to_string));
+    if soil {
+        header.extend(["max_sinkage_m".to_string(), "immobilised".to_string()]);
+    }
+    header.push((*last).into());
+    let mut text = header.join(",");
+    text.push('\n');
+    for r in rows {
+        let _ = write!(text, "{},", r.sample);
+        if sobol {
+            let _ = write!(text, "{},", matrix_name(&study.role(r.sample)));
+        }
+        for &value in &r.values {
+            push_number(&mut text, value);
+            text.push(',');
+        }
+        let s = &r.summary;
+        let _ = write!(text, "{},", s.completed);
+        for value in [s.sim_time_s, s.waypoints_reached as f64, s.waypoints_total as f64, s.max_cross_track_m] {
+            push_number(&mut text, value);
+            text.push(',');
+        }
+        for value in [s.max_sideslip_deg, s.mean_slip_turning, s.mean_slip_straight, s.supply_energy_j] {
+            push_number(&mut text, value);
+            text.push(',');
+        }
+        let _ = write!(text, "{},", s.load_unconverged_steps);
+        if let Some(soil) = s.soil.as_ref().filter(|_| soil) {
+            push_number(&mut text, soil.max_sinkage_m);
+            let _ = write!(text, ",{},", soil.immobilised);
+        }
+        let _ = writeln!(text, "{}", csv_field(s.failure.as_deref().unwrap_or("")));
+    }
+    text
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or nothing.
+fn csv_field(text: &str) -> String {
+    if text.is_empty() || text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// Reads the part files and plans their study again: every part must be of one study (the
+/// same hash), no sample may come twice, and together they must hold every sample.
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] naming the part file, or the missing samples.
+pub fn merge(parts: &[PathBuf]) -> Result<(Study, Vec<SampleRow>), ScenarioError> {
+    let refuse = |path: &Path, message: String| ScenarioError::Invalid { path: path.display().to_string(), message };
+    if parts.is_empty() {
+        return Err(ScenarioError::Invalid { path: "PART".into(), message: "give at least one part file".into() });
+    }
+    let mut first: Option<(PathBuf, Part)> = None;
+    let mut owner: BTreeMap<usize, PathBuf> = BTreeMap::new();
+    let mut rows = Vec::new();
+    for path in parts {
+        let text = fs::read_to_string(path).map_err(|e| refuse(path, format!("cannot read the part file: {e}")))?;
+        let part: Part = serde_json::from_str(&text)
+            .map_err(|e| refuse(path, format!("not a part file of `rover run --shard` ({e})")))?;
+        if part.format != PART_FORMAT {
+            return Err(refuse(path, format!("format `{}`, expected `{PART_FORMAT}`", part.format)));
+        }
+        if let Some((first_path, first)) = &first
+            && (first.scenario_hash != part.scenario_hash || first.runs != part.runs)
+        {
+            return Err(refuse(
+                path,
+                format!(
+                    "a part of another study (scenario hash {}…) than {} ({}…): only parts of one scenario, friction model and [monte_carlo] table merge",
+                    &part.scenario_hash[..12.min(part.scenario_hash.len())],
+                    first_path.display(),
+                    &first.scenario_hash[..12.min(first.scenario_hash.len())]
+                ),
+            ));
+        }
+        for row in &part.rows {
+            if row.sample >= part.runs {
+                return Err(refuse(path, format!("sample {} is beyond the study's {} runs", row.sample, part.runs)));
+            }
+            if let Some(other) = owner.insert(row.sample, path.clone()) {
+                return Err(refuse(
+                    path,
+                    format!("sample {} is also in {}: a part given twice?", row.sample, other.display()),
+                ));
+            }
+        }
+        rows.extend(part.rows.iter().cloned());
+        if first.is_none() {
+            first = Some((path.clone(), Part { rows: Vec::new(), ..part }));
+        }
+    }
+    let Some((first_path, first)) = first else { unreachable!("parts is not empty") };
+    let missing: Vec<usize> = (0..first.runs).filter(|s| !owner.contains_key(s)).collect();
+    if !missing.is_empty() {
+        let shown: Vec<String> = missing.iter().take(10).map(ToString::to_string).collect();
+        return Err(ScenarioError::Invalid {
+            path: "PART".into(),
+            message: format!(
+                "the parts miss {} of {} samples: {}{} (a shard not run or not finished? run it with --shard K/N, --resume continues it)",
+                missing.len(),
+                first.runs,
+                shown.join(", "),
+                if missing.len() > 10 { ", ..." } else { "" }
+            ),
+        });
+    }
+    let scenario = crate::from_toml(&first.scenario_toml, &first_path.display().to_string())?;
+    let kind = FrictionKind::from_name(&first.friction).ok_or_else(|| {
+        refuse(&first_path, format!("friction model `{}` is not known to this program", first.friction))
+    })?;
+    let study = Study::new(&scenario, kind)?;
+    if study.hash() != first.scenario_hash {
+        return Err(refuse(&first_path, "its scenario does not give its hash (edited by hand?)".into()));
+    }
+    rows.sort_by_key(|r| r.sample);
+    Ok((study, rows))
+}
+
+/// Appends each finished row as a line of JSON; the first line holds the study's hash.
+struct Journal {
+    path: PathBuf,
+    file: fs::File,
+}
+
+impl Journal {
+    /// Starts the journal again with `kept`'s rows (a torn last line of an interrupted run
+    /// is dropped this way).
+    fn open(path: &Path, hash: &str, kept: &BTreeMap<usize, SampleRow>) -> Result<Self, ScenarioError> {
+        let mut text = format!("{}\n", serde_json::json!({ "scenario_hash": hash }));
+        for row in kept.values() {
+            text.push_str(&serde_json::to_string(row).map_err(|e| io_error(path, e.into()))?);
+            text.push('\n');
+        }
+        let mut file = AtomicFile::create(path)?;
+        file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
+        file.commit()?;
+        let file = fs::OpenOptions::new().append(true).open(path).map_err(|e| io_error(path, e))?;
+        Ok(Self { path: path.to_path_buf(), file })
+    }
+
+    fn append(&mut self, row: &SampleRow) -> Result<(), ScenarioError> {
+        let mut line = serde_json::to_string(row).map_err(|e| io_error(&self.path, e.into()))?;
+        line.push('\n');
+        // One write per line: a kill leaves at most the last line torn.
+        self.file.write_all(line.as_bytes()).map_err(|e| io_error(&self.path, e))
+    }
+}
+
+/// The rows of a journal of the study with `hash` (none if it is another study's or absent).
+fn read_journal(path: &Path, hash: &str) -> BTreeMap<usize, SampleRow> {
+    let Ok(file) = fs::File::open(path) else { return BTreeMap::new() };
+    let mut lines = BufReader::new(file).lines();
+    let header: Option<serde_json::Value> =
+        lines.next().and_then(Result::ok).and_then(|l| serde_json::from_str(&l).ok());
+    if header.as_ref().and_then(|h| h.get("scenario_hash")).and_then(|h| h.as_str()) != Some(hash) {
+        return BTreeMap::new();
+    }
+    lines
+        .map_while(Result::ok)
+        .filter_map(|line| serde_json::from_str::<SampleRow>(&line).ok())
+        .map(|row| (row.sample, row))
+        .collect()
+}
+
+/// Writes `value` as pretty JSON, atomically.
+fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ScenarioError> {
+    let mut file = AtomicFile::create(path)?;
+    let text = serde_json::to_string_pretty(value).map_err(|e| io_error(path, e.into()))?;
+    writeln!(file.writer(), "{text}").map_err(|e| io_error(path, e))?;
+    file.commit()
+}
+
+fn poisoned(path: &Path) -> ScenarioError {
+    io_error(path, std::io::Error::other("a run panicked while writing the journal"))
+}

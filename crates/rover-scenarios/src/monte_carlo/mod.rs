@@ -1,0 +1,397 @@
+//! Monte Carlo studies: a scenario run once per sample, with the fields of its
+//! `[monte_carlo]` table drawn from their distributions (`docs/monte-carlo.md`).
+//!
+//! [`Study::new`] checks everything first: every key path names a numeric field, every
+//! distribution's support lies in that field's valid range (found by asking the scenario's
+//! own validation, so that the range is the one `rover run` enforces), and normal and
+//! log-normal distributions are truncated to that range by inverse-CDF sampling (which keeps
+//! the strata of Latin-hypercube and Sobol designs). Sample `i`'s values depend only on the
+//! table and `i` ([`rover_uncertainty::Design`]), so samples can run on any machine in any
+//! order ([`shard`]) and give the same bytes.
+
+pub mod aggregate;
+mod config;
+pub mod files;
+mod key_path;
+pub mod shard;
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use toml::Table;
+
+use rover_uncertainty::{Design, Distribution, Matrix, Role};
+
+pub use config::{MonteCarloConfig, Sampling, VaryConfig};
+
+use crate::run::{Discard, RunObserver, RunSummary, run_prepared};
+use crate::{FrictionKind, Scenario, ScenarioError};
+
+/// A planned study: the scenario, its varied fields and the design, all checked.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The scenario without its `[monte_carlo]` table (what each sample changes).
+    base: Scenario,
+    /// `base` as TOML, into which each sample's values are written.
+    doc: Table,
+    config: MonteCarloConfig,
+    fields: Vec<Field>,
+    design: Design,
+    kind: FrictionKind,
+    /// The scenario file (with its `[monte_carlo]` table) as `rover show` would print it.
+    scenario_toml: String,
+    hash: String,
+}
+
+/// One varied field, resolved.
+#[derive(Debug, Clone)]
+struct Field {
+    /// The key path as written (a column name).
+    label: String,
+    /// The concrete paths (`[*]` expanded).
+    paths: Vec<String>,
+    integer: bool,
+    distribution: Distribution,
+}
+
+/// One finished sample: its index, its values (one per varied field) and its run's summary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleRow {
+    /// Sample index, from 0.
+    pub sample: usize,
+    /// The varied fields' values, in the order of `[[monte_carlo.vary]]`.
+    pub values: Vec<f64>,
+    /// The run's summary.
+    pub summary: RunSummary,
+}
+
+impl Study {
+    /// Plans the study of `scenario` (which must have a `[monte_carlo]` table) with `kind`.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] naming the `monte_carlo.*` entry at fault and, for a value
+    /// outside a field's range, the field's own rule.
+    pub fn new(scenario: &Scenario, kind: FrictionKind) -> Result<Self, ScenarioError> {
+        let config = scenario
+            .monte_carlo
+            .clone()
+            .ok_or_else(|| invalid("monte_carlo", "the scenario has no [monte_carlo] table"))?;
+        if scenario.sweep.is_some() {
+            return Err(invalid("monte_carlo", "a scenario has either a [sweep] or a [monte_carlo] table, not both"));
+        }
+        if config.samples == 0 {
+            return Err(invalid("monte_carlo.samples", "must be at least 1, got 0"));
+        }
+        if config.vary.is_empty() {
+            return Err(invalid("monte_carlo.vary", "give at least one [[monte_carlo.vary]] entry"));
+        }
+        if config.bootstrap == 0 {
+            return Err(invalid("monte_carlo.bootstrap", "must be at least 1, got 0"));
+        }
+        if i64::try_from(config.seed).is_err() {
+            return Err(invalid("monte_carlo.seed", &format!("must be at most {}, got {}", i64::MAX, config.seed)));
+        }
+        let design = Design::new(config.sampling, config.seed, config.samples, config.vary.len())
+            .map_err(|e| crate::error::at("monte_carlo", e))?;
+        let mut base = scenario.clone();
+        base.monte_carlo = None;
+        // The base scenario itself must be valid: every range below is relative to it.
+        crate::prepare(&base, kind)?;
+        let doc = match toml::Value::try_from(&base) {
+            Ok(toml::Value::Table(doc)) => doc,
+            _ => return Err(invalid("monte_carlo", "the scenario cannot be written as TOML (a non-finite number?)")),
+        };
+        let scenario_toml = crate::to_toml(scenario)?;
+        let hash = scenario_hash(&scenario_toml, kind);
+        let mut study = Self { base, doc, config, fields: Vec::new(), design, kind, scenario_toml, hash };
+        for (index, vary) in study.config.vary.clone().iter().enumerate() {
+            let field = study.plan_field(index, vary)?;
+            study.fields.push(field);
+        }
+        let mut labels: Vec<&str> = study.fields.iter().map(|f| f.label.as_str()).collect();
+        labels.sort_unstable();
+        if let Some(pair) = labels.windows(2).find(|w| w[0] == w[1]) {
+            return Err(invalid("monte_carlo.vary", &format!("{} is varied twice", pair[0])));
+        }
+        Ok(study)
+    }
+
+    /// The number of runs (for Sobol sampling, `samples * (fields + 2)`).
+    #[must_use]
+    pub fn runs(&self) -> usize {
+        self.design.runs()
+    }
+
+    /// The friction model.
+    #[must_use]
+    pub fn kind(&self) -> FrictionKind {
+        self.kind
+    }
+
+    /// The `[monte_carlo]` table.
+    #[must_use]
+    pub fn config(&self) -> &MonteCarloConfig {
+        &self.config
+    }
+
+    /// The scenario without its `[monte_carlo]` table.
+    #[must_use]
+    pub fn base(&self) -> &Scenario {
+        &self.base
+    }
+
+    /// The varied fields' key paths as written, in order.
+    #[must_use]
+    pub fn labels(&self) -> Vec<&str> {
+        self.fields.iter().map(|f| f.label.as_str()).collect()
+    }
+
+    /// The scenario file as canonical TOML (with its `[monte_carlo]` table).
+    #[must_use]
+    pub fn scenario_toml(&self) -> &str {
+        &self.scenario_toml
+    }
+
+    /// SHA-256 of the canonical scenario and the friction model, hex: parts of one study
+    /// carry the same hash.
+    #[must_use]
+    pub fn hash(&self) -> &str {
+        &self.hash
+    }
+
+    /// Which matrix of the design run `sample` belongs to (Saltelli's A, B, AB_k for Sobol
+    /// sampling).
+    #[must_use]
+    pub fn role(&self, sample: usize) -> Role {
+        self.design.role(sample)
+    }
+
+    /// The varied fields' values of run `sample`.
+    #[must_use]
+    pub fn values(&self, sample: usize) -> Vec<f64> {
+        let mut unit = vec![0.0; self.fields.len()];
+        self.design.unit_point(sample, &mut unit);
+        self.fields.iter().zip(&unit).map(|(field, &u)| field.value(u)).collect()
+    }
+
+    /// The scenario of run `sample`.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] if the values together make an invalid scenario (each alone
+    /// is valid, but two fields can constrain each other).
+    pub fn scenario(&self, sample: usize) -> Result<Scenario, ScenarioError> {
+        let values = self.values(sample);
+        self.with_values(&values).map_err(|e| match e {
+            ScenarioError::Invalid { path, message } => ScenarioError::Invalid {
+                path: format!("monte_carlo sample {sample}: {path}"),
+                message: format!("{message} (the sample's values: {})", self.describe(&values)),
+            },
+            other => other,
+        })
+    }
+
+    /// Runs sample `sample` (no time series unless `observer` records them).
+    ///
+    /// # Errors
+    /// As [`Study::scenario`], and the run's own errors (an interruption among them).
+    pub fn run(&self, sample: usize, observer: &mut dyn RunObserver) -> Result<SampleRow, ScenarioError> {
+        let scenario = self.scenario(sample)?;
+        let prepared = crate::prepare(&scenario, self.kind)?;
+        let summary = run_prepared(&scenario, self.kind, prepared, observer)?;
+        Ok(SampleRow { sample, values: self.values(sample), summary })
+    }
+
+    /// Runs sample `sample` without recording anything.
+    ///
+    /// # Errors
+    /// As [`Study::run`].
+    pub fn run_quietly(&self, sample: usize) -> Result<SampleRow, ScenarioError> {
+        self.run(sample, &mut Discard)
+    }
+
+    /// `path = value, ...`.
+    fn describe(&self, values: &[f64]) -> String {
+        let pairs: Vec<String> = self.fields.iter().zip(values).map(|(f, v)| format!("{} = {v}", f.label)).collect();
+        pairs.join(", ")
+    }
+
+    /// The base scenario with `values` written into the varied fields, built (validated).
+    fn with_values(&self, values: &[f64]) -> Result<Scenario, ScenarioError> {
+        let mut doc = self.doc.clone();
+        for (field, &value) in self.fields.iter().zip(values) {
+            for path in &field.paths {
+                key_path::set(&mut doc, path, value, field.integer);
+            }
+        }
+        let scenario: Scenario = toml::Value::Table(doc)
+            .try_into()
+            .map_err(|e: toml::de::Error| invalid("monte_carlo", e.to_string().trim().replace('\n', " ").as_str()))?;
+        crate::prepare(&scenario, self.kind)?;
+        Ok(scenario)
+    }
+
+    /// The base scenario with only field `index` (not yet planned) set to `value`, validated.
+    fn check_one(&self, target: &key_path::Target, value: f64) -> Result<(), ScenarioError> {
+        let mut doc = self.doc.clone();
+        for path in &target.paths {
+            key_path::set(&mut doc, path, value, target.integer);
+        }
+        let scenario: Scenario = toml::Value::Table(doc)
+            .try_into()
+            .map_err(|e: toml::de::Error| invalid("monte_carlo", e.to_string().trim().replace('\n', " ").as_str()))?;
+        crate::prepare(&scenario, self.kind).map(|_| ())
+    }
+
+    /// Resolves entry `index` and checks its distribution against the field's range.
+    fn plan_field(&self, index: usize, vary: &VaryConfig) -> Result<Field, ScenarioError> {
+        let at = |key: &str| format!("monte_carlo.vary[{index}].{key}");
+        let label = vary.path().to_string();
+        let target = key_path::resolve(&self.doc, &label).map_err(|message| invalid(&at("path"), &message))?;
+        let outside = |key: &str, value: f64, error: ScenarioError| {
+            invalid(&at(key), &format!("{value} is outside the valid range of {label}: {error}"))
+        };
+        let check = |key: &str, value: f64| -> Result<(), ScenarioError> {
+            if target.integer && value.fract() != 0.0 {
+                return Err(invalid(&at(key), &format!("{label} takes whole numbers, got {value}")));
+            }
+            self.check_one(&target, value).map_err(|e| outside(key, value, e))
+        };
+        if target.integer && !matches!(vary, VaryConfig::Choice { .. }) {
+            return Err(invalid(
+                &at("distribution"),
+                &format!("{label} takes whole numbers: use distribution = \"choice\" with values"),
+            ));
+        }
+        let distribution = match vary {
+            VaryConfig::Uniform { low, high, .. } => {
+                let distribution = Distribution::Uniform { low: *low, high: *high };
+                distribution.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                check("low", *low)?;
+                check("high", *high)?;
+                distribution
+            }
+            VaryConfig::Choice { values, .. } => {
+                let distribution = Distribution::Choice { values: values.clone() };
+                distribution.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                for (k, &value) in values.iter().enumerate() {
+                    check(&format!("values[{k}]"), value)?;
+                }
+                distribution
+            }
+            VaryConfig::Normal { mean, sd, low, high, .. } => {
+                let loose = Distribution::Normal { mean: *mean, sd: *sd, low: f64::NEG_INFINITY, high: f64::INFINITY };
+                loose.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                check("mean", *mean)?;
+                let (valid_low, valid_high) = self.valid_range(&target, *mean, *sd, false);
+                let (low, high) = truncation(&at, *low, *high, valid_low, valid_high, &check)?;
+                Distribution::Normal { mean: *mean, sd: *sd, low, high }
+            }
+            VaryConfig::Lognormal { mu, sigma, low, high, .. } => {
+                let loose = Distribution::LogNormal { mu: *mu, sigma: *sigma, low: 0.0, high: f64::INFINITY };
+                loose.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                let median = mu.exp();
+                check("mu", median).map_err(|_| {
+                    invalid(&at("mu"), &format!("the median exp(mu) = {median} is outside the valid range of {label}"))
+                })?;
+                let (valid_low, valid_high) = self.valid_range(&target, *mu, *sigma, true);
+                let (low, high) = truncation(&at, *low, *high, valid_low.max(0.0), valid_high, &check)?;
+                Distribution::LogNormal { mu: *mu, sigma: *sigma, low, high }
+            }
+        };
+        let planned = Distribution::validate(&distribution);
+        planned.map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+        Ok(Field { label, paths: target.paths, integer: target.integer, distribution })
+    }
+
+    /// The valid range of a field around `centre` (valid), as far as `2^6` spreads either
+    /// side (beyond that, truncation changes the distribution by less than 1e-300): found by
+    /// doubling, then bisection to 1e-12 of the edge or the spread. In log space for a log-normal.
+    fn valid_range(&self, target: &key_path::Target, centre: f64, spread: f64, log: bool) -> (f64, f64) {
+        let value = |x: f64| if log { x.exp() } else { x };
+        let ok = |x: f64| self.check_one(target, value(x)).is_ok();
+        let edge = |direction: f64| -> f64 {
+            let mut inside = centre;
+            let mut outside = None;
+            for k in 0..7 {
+                let probe = centre + direction * spread * f64::from(1 << k);
+                if ok(probe) {
+                    inside = probe;
+                } else {
+                    outside = Some(probe);
+                    break;
+                }
+            }
+            let Some(mut outside) = outside else { return direction * f64::INFINITY };
+            // To 1e-12 of the larger of the edge and the spread (an edge at 0 is met to 1e-12 spreads).
+            let tolerance = 1e-12 * inside.abs().max(outside.abs()).max(spread);
+            while (outside - inside).abs() > tolerance {
+                let middle = 0.5 * (inside + outside);
+                if ok(middle) { inside = middle } else { outside = middle }
+            }
+            value(inside)
+        };
+        let low = edge(-1.0);
+        let high = edge(1.0);
+        (if log && low == f64::NEG_INFINITY { 0.0 } else { low }, high)
+    }
+}
+
+impl Field {
+    fn value(&self, u: f64) -> f64 {
+        let x = self.distribution.quantile(u);
+        if self.integer { x.round() } else { x }
+    }
+}
+
+/// The truncation of a normal or log-normal: the user's `low` and `high` (each a valid value)
+/// or the field's valid range.
+fn truncation(
+    at: &dyn Fn(&str) -> String,
+    low: Option<f64>,
+    high: Option<f64>,
+    valid_low: f64,
+    valid_high: f64,
+    check: &dyn Fn(&str, f64) -> Result<(), ScenarioError>,
+) -> Result<(f64, f64), ScenarioError> {
+    let low = match low {
+        Some(low) => {
+            check("low", low)?;
+            low
+        }
+        None => valid_low,
+    };
+    let high = match high {
+        Some(high) => {
+            check("high", high)?;
+            high
+        }
+        None => valid_high,
+    };
+    if low >= high {
+        return Err(invalid(&at("high"), &format!("must be greater than low = {low}, got {high}")));
+    }
+    Ok((low, high))
+}
+
+/// The name of run `sample`'s matrix in a Sobol design (`A`, `B`, `AB3` with fields from 1).
+#[must_use]
+pub fn matrix_name(role: &Role) -> String {
+    match role {
+        Role::Base { .. } => String::new(),
+        Role::Saltelli { matrix: Matrix::A, .. } => "A".into(),
+        Role::Saltelli { matrix: Matrix::B, .. } => "B".into(),
+        Role::Saltelli { matrix: Matrix::Ab(k), .. } => format!("AB{}", k + 1),
+    }
+}
+
+/// SHA-256 (hex) of the canonical scenario text and the friction model's name.
+fn scenario_hash(scenario_toml: &str, kind: FrictionKind) -> String {
+    let mut hasher = Sha256::new();
+    hasher.update(scenario_toml.as_bytes());
+    hasher.update(b"\0friction=");
+    hasher.update(kind.name().as_bytes());
+    hasher.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn invalid(path: &str, message: &str) -> ScenarioError {
+    ScenarioError::Invalid { path: path.to_string(), message: message.to_string() }
+}
