@@ -389,7 +389,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
         Command::Run { scenario: argument, friction, out, quiet, force, resume, shard, shards, timeseries, .. } => {
             let scenario = load_scenario(&argument, true)?;
             let name = results_name(&argument, &scenario);
-            if scenario.monte_carlo.is_some() {
+            if rover_scenarios::is_study(&scenario) {
                 let request = study_cmd::StudyRequest {
                     argument: &argument,
                     name: &name,
@@ -408,7 +408,8 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
             if shard.is_some() || shards.is_some() || timeseries {
                 return Err(ScenarioError::Invalid {
                     path: "--shard, --shards, --timeseries".into(),
-                    message: "apply to Monte Carlo studies (a scenario with a [monte_carlo] table) only".into(),
+                    message: "apply to studies (a [monte_carlo] table, or a [sweep] of [[sweep.axis]] entries) only"
+                        .into(),
                 });
             }
             // Validate every requested model (and sweep point) before anything is run or written.

@@ -44,7 +44,7 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
         let dir = request.out.join(request.name).join(study.kind().name());
         let (existing, what) = match shard {
             Some(shard) => (dir.join("parts").join(shard.file_name()), "part"),
-            None => (dir.join("samples.csv"), "study"),
+            None => (dir.join(study.table_name()), "study"),
         };
         let started = if shard.is_some() { journal_path(&dir, shard).exists() } else { dir.exists() };
         if (existing.exists() || started) && !request.resume {
@@ -126,7 +126,7 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
 /// `rover merge OUT PART...`.
 pub(crate) fn merge_parts(out: &Path, parts: &[PathBuf], force: bool, quiet: bool) -> Result<ExitCode, ScenarioError> {
     let (study, rows) = merge(parts)?;
-    for name in ["samples.csv", "aggregate.json", "report.html"] {
+    for name in [study.table_name(), "aggregate.json", "report.html"] {
         let path = out.join(name);
         if path.exists() && !force {
             return Err(ScenarioError::OutputExists { path: path.display().to_string(), resumable: false });
@@ -143,15 +143,16 @@ pub(crate) fn merge_parts(out: &Path, parts: &[PathBuf], force: bool, quiet: boo
 
 fn print_study(a: &Aggregate, dir: &Path, when: &str) {
     let s = &a.success;
+    let share = match s.interval {
+        Some([low, high]) => format!("probability {:.3}, 95 % interval [{low:.3}, {high:.3}]", s.probability),
+        None => format!("{:.1} % of the grid", 100.0 * s.probability),
+    };
     println!(
-        "{} / {}: {} of {} runs completed (probability {:.3}, 95 % interval [{:.3}, {:.3}]) {when} -> {}",
+        "{} / {}: {} of {} runs completed ({share}) {when} -> {}",
         a.scenario,
         a.friction,
         s.completed,
         s.runs,
-        s.probability,
-        s.interval[0],
-        s.interval[1],
         dir.join("report.html").display()
     );
 }

@@ -28,7 +28,9 @@ mod validation;
 use std::path::Path;
 
 use rover_friction::TyreModel;
-use rover_scenarios::{FrictionKind, RunSummary, Scenario, ScenarioError, builtin, run_observed_to_dir, sweep};
+use rover_scenarios::{
+    FrictionKind, RunSummary, Scenario, ScenarioError, SweepConfig, builtin, run_observed_to_dir, sweep,
+};
 
 pub use compare::{Comparison, run_compare};
 pub use error::ReportError;
@@ -117,14 +119,14 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
     let report = out.join("report.html");
     let mut sweep_scenario = builtin("slope-sweep")?;
     if options.quick
-        && let Some(s) = sweep_scenario.sweep.as_mut()
+        && let Some(s) = sweep_scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut)
     {
         s.step_deg = 10.0;
     }
     let sand_trap = builtin("sand-trap")?;
     let mut soil_sweep = builtin("soil-slope-sweep")?;
     if options.quick
-        && let Some(s) = soil_sweep.sweep.as_mut()
+        && let Some(s) = soil_sweep.sweep.as_mut().and_then(SweepConfig::as_slope_mut)
     {
         s.step_deg = 10.0;
     }
@@ -176,8 +178,9 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
     }
     rover_scenarios::ensure_output_dir(out)?;
     let slopes = sweep::slopes(sweep_scenario.sweep.as_ref().expect("the built-in sweep has a [sweep]"))?;
-    let soil_sweep_config = *soil_sweep.sweep.as_ref().expect("the built-in soil sweep has a [sweep]");
+    let soil_sweep_config = soil_sweep.sweep.clone().expect("the built-in soil sweep has a [sweep]");
     let soil_slopes = sweep::slopes(&soil_sweep_config)?;
+    let soil_sweep_step_deg = soil_sweep_config.as_slope().map_or(f64::NAN, |s| s.step_deg);
     progress.start(
         (SINGLE.len() * 2 + slopes.len() * 3 + SAND_TRAP_KINDS.len() + soil_slopes.len() * (soil_sweeps.len() + 1) + 2)
             as u64,
@@ -358,7 +361,7 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
         sweep_slip: &sweep_slip,
         sweep_torque: &sweep_torque,
     });
-    let soil_claims = soil::claims([&sand_soil, &sand_rigid], &soil_sweeps, soil_sweep_config.step_deg);
+    let soil_claims = soil::claims([&sand_soil, &sand_rigid], &soil_sweeps, soil_sweep_step_deg);
     let sand_trap_patch = soil::patch_words(&sand_trap);
     let sand_trap = vec![sand_soil, sand_rigid];
     let soil_section = html::SoilSection {
@@ -368,7 +371,7 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
         sand_trap_patch: &sand_trap_patch,
         sweeps: &soil_sweeps,
         rigid: &soil_sweep_rigid,
-        sweep_step_deg: soil_sweep_config.step_deg,
+        sweep_step_deg: soil_sweep_step_deg,
         curve_points: soil_curves.first().map_or(0, |c| c.slips.len()),
     };
     let text = html::report(&rendered, &runs, &sweep_slip, &sweep_torque, &claims, &soil_section, options.quick);

@@ -75,7 +75,7 @@ fn histograms(rows: &[SampleRow], metrics: &[Metric]) -> Figure {
     let grid_rows = shown.len().div_ceil(cols).max(1);
     let mut figure = Figure::new(1200, 360 * grid_rows as u32)
         .grid(grid_rows, cols)
-        .title("Monte Carlo: distribution of each metric");
+        .title("Distribution of each metric over the runs");
     for metric in shown {
         let all: Vec<f64> = rows.iter().filter_map(|r| (metric.of)(&r.summary)).filter(|v| v.is_finite()).collect();
         let done: Vec<f64> = rows
@@ -118,7 +118,7 @@ fn influence(study: &Study, rows: &[SampleRow], aggregate: &Aggregate, metrics: 
     let grid_rows = shown.len().div_ceil(cols).max(1);
     let mut figure = Figure::new(1200, 360 * grid_rows as u32)
         .grid(grid_rows, cols)
-        .title("Monte Carlo: each metric against its most influential field");
+        .title("Each metric against its most influential field");
     for (metric, j, measure) in shown {
         let points = |completed: bool| -> (Vec<f64>, Vec<f64>) {
             rows.iter()
@@ -150,44 +150,36 @@ fn cell(value: Option<f64>) -> String {
 }
 
 fn page(study: &Study, a: &Aggregate, figures: &[FigureEntry<'_>]) -> String {
-    let mut html = page_head(&format!("Monte Carlo study: {}", a.scenario));
-    let _ = writeln!(html, "<h1>Monte Carlo study: {} ({} model)</h1>", escape(&a.scenario), escape(&a.friction));
+    let kind = if study.is_grid() { "Grid study" } else { "Monte Carlo study" };
+    let mut html = page_head(&format!("{kind}: {}", a.scenario));
+    let _ = writeln!(html, "<h1>{kind}: {} ({} model)</h1>", escape(&a.scenario), escape(&a.friction));
+    let design = match (a.design.as_str(), a.seed) {
+        ("grid", _) => "every point of a grid".to_string(),
+        ("sobol", Some(seed)) => format!("Sobol sampling (Saltelli's scheme) on {} base rows, seed {seed}", a.samples),
+        ("latin-hypercube", Some(seed)) => format!("Latin-hypercube sampling, seed {seed}"),
+        (other, seed) => format!("{other} sampling, seed {}", seed.map_or("-".into(), |s| s.to_string())),
+    };
     let _ = writeln!(
         html,
-        "<p>{} runs of <code>{}</code> ({}), {} sampling with seed {}{}. Each run's values and summary are in <code>samples.csv</code>, these numbers in <code>aggregate.json</code> (scenario hash <code>{}</code>); the method is in <code>docs/monte-carlo.md</code> of the repository.</p>",
+        "<p>{} runs of <code>{}</code> ({}): {design}. Each run's values and summary are in <code>{}</code>, these numbers in <code>aggregate.json</code> (scenario hash <code>{}</code>); the method is in <code>docs/monte-carlo.md</code> of the repository.</p>",
         a.runs,
         escape(&a.scenario),
         escape(&study.base().description),
-        match a.sampling {
-            rover_uncertainty::Sampling::Random => "random",
-            rover_uncertainty::Sampling::LatinHypercube => "Latin-hypercube",
-            rover_uncertainty::Sampling::Sobol => "Sobol (Saltelli's scheme)",
-        },
-        a.seed,
-        if a.sampling == rover_uncertainty::Sampling::Sobol {
-            format!(" on {} base rows", a.samples)
-        } else {
-            String::new()
-        },
+        study.table_name(),
         escape(&a.scenario_hash)
     );
-    html.push_str("<h2>Varied fields</h2>\n<table><tr><th>key path</th><th>distribution</th></tr>\n");
-    for vary in &study.config().vary {
-        let text = serde_json::to_string(vary).unwrap_or_default();
-        let _ = writeln!(
-            html,
-            "<tr><td><code>{}</code></td><td><code>{}</code></td></tr>",
-            escape(vary.path()),
-            escape(&text)
-        );
+    let what = if study.is_grid() { "values" } else { "distribution" };
+    let _ = writeln!(html, "<h2>Varied fields</h2>\n<table><tr><th>key path</th><th>{what}</th></tr>");
+    for (path, description) in study.field_descriptions() {
+        let _ = writeln!(html, "<tr><td><code>{}</code></td><td>{}</td></tr>", escape(path), escape(description));
     }
     html.push_str("</table>\n<h2>Success</h2>\n");
     let s = &a.success;
-    let _ = writeln!(
-        html,
-        "<p><b>{} of {} runs completed</b>: probability {:.4}, 95 % Wilson interval [{:.4}, {:.4}].</p>",
-        s.completed, s.runs, s.probability, s.interval[0], s.interval[1]
-    );
+    let share = match s.interval {
+        Some([low, high]) => format!("probability {:.4}, 95 % Wilson interval [{low:.4}, {high:.4}]", s.probability),
+        None => format!("{:.1} % of the grid's points", 100.0 * s.probability),
+    };
+    let _ = writeln!(html, "<p><b>{} of {} runs completed</b>: {share}.</p>", s.completed, s.runs);
     html.push_str("<h2>Metrics</h2>\n<table><tr><th>metric</th><th>unit</th><th>runs</th><th>5 %</th><th>50 %</th><th>95 %</th><th>completed runs</th><th>5 %</th><th>50 %</th><th>95 %</th></tr>\n");
     for m in &a.metrics {
         let _ = writeln!(

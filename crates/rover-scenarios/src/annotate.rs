@@ -63,6 +63,10 @@ const TABLES: &[(&str, &str)] = &[
     ("input.autopilot.noise", "Seeded Gaussian navigation noise (absent: ideal navigation)."),
     ("sweep", "Run once per slope from_deg..=to_deg, on a plane rising towards uphill_deg."),
     (
+        "sweep.axis",
+        "A grid axis: a key path (rover show prints them; [*] for every element) and values, or from..=to in steps; axes combine.",
+    ),
+    (
         "monte_carlo",
         "A Monte Carlo study: one run per sample of the fields below (docs/monte-carlo.md); rover run writes samples.csv, aggregate.json and report.html.",
     ),
@@ -225,6 +229,11 @@ const KEYS: &[(&str, &str)] = &[
     ("sweep.to_deg", "deg, last slope, >= from_deg, below 90"),
     ("sweep.step_deg", "deg, > 0"),
     ("sweep.uphill_deg", "deg from north, clockwise"),
+    ("sweep.axis.path", "key path of a numeric field, e.g. environment.terrain.slope_deg"),
+    ("sweep.axis.values", "the axis's values, in order (or from, to, step)"),
+    ("sweep.axis.from", "first value of the range"),
+    ("sweep.axis.to", ">= from: last value (included when a step lands on it)"),
+    ("sweep.axis.step", "> 0: step of the range"),
     ("monte_carlo.samples", ">= 1: runs (sobol: base rows, samples * (fields + 2) runs)"),
     ("monte_carlo.seed", "integer in 0..2^63: sample i's values depend only on the seed and i"),
     ("monte_carlo.sampling", "random | latin-hypercube | sobol (adds Sobol indices)"),

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::input_config::InputConfig;
 pub use crate::soil_config::{PatchConfig, RectangleConfig, RoverSoilConfig, SoilLayoutConfig};
+pub use crate::sweep_config::{SlopeSweep, SweepAxis, SweepConfig};
 pub use crate::terrain_config::TerrainConfig;
 use crate::tyre_config::TyreConfig;
 
@@ -37,26 +38,12 @@ pub struct Scenario {
     pub start: StartConfig,
     /// What drives the motors.
     pub input: InputConfig,
-    /// Optional: run the scenario once per slope angle instead of once.
+    /// Optional: run the scenario once per slope angle, or once per point of a grid of fields.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepConfig>,
     /// Optional: run the scenario once per sample of uncertain fields (`docs/monte-carlo.md`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub monte_carlo: Option<MonteCarloConfig>,
-}
-
-/// A parameter study: the scenario on an inclined plane at each slope of a range.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepConfig {
-    /// First slope (deg), strictly between -90 and 90.
-    pub from_deg: f64,
-    /// Last slope (deg), at least `from_deg`, strictly below 90.
-    pub to_deg: f64,
-    /// Step between slopes (deg), > 0.
-    pub step_deg: f64,
-    /// Direction of steepest ascent (deg from north, clockwise).
-    pub uphill_deg: f64,
 }
 
 /// Time stepping.

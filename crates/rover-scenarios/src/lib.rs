@@ -35,6 +35,7 @@ pub mod registry;
 mod run;
 mod soil_config;
 pub mod sweep;
+mod sweep_config;
 mod terrain_config;
 mod tyre_config;
 mod tyres;
@@ -156,6 +157,13 @@ pub fn ensure_output_dir(dir: &Path) -> Result<(), ScenarioError> {
     fs::remove_file(&probe).map_err(|e| unusable(format!("cannot remove a file in it: {e}")))
 }
 
+/// Whether `scenario` is a study: a `[monte_carlo]` table or a grid of `[[sweep.axis]]`
+/// entries, run by [`monte_carlo::Study`] rather than as one run or a slope sweep.
+#[must_use]
+pub fn is_study(scenario: &Scenario) -> bool {
+    scenario.monte_carlo.is_some() || matches!(scenario.sweep, Some(SweepConfig::Grid(_)))
+}
+
 /// Validates `scenario` for `kind` completely (every sweep point too) without running it.
 ///
 /// # Errors
@@ -163,8 +171,8 @@ pub fn ensure_output_dir(dir: &Path) -> Result<(), ScenarioError> {
 pub fn validate(scenario: &Scenario, kind: FrictionKind) -> Result<(), ScenarioError> {
     // A sweep replaces the terrain at each point; the scenario's own is checked all the same.
     prepare(scenario, kind)?;
-    if scenario.monte_carlo.is_some() {
-        // Every field's range; each sample is built before its study runs.
+    if is_study(scenario) {
+        // Every field's range (every grid point); each sample is built before its study runs.
         return monte_carlo::Study::new(scenario, kind).map(|_| ());
     }
     match &scenario.sweep {
@@ -201,10 +209,11 @@ pub fn run_to_dir_with(
     resume: bool,
     done: &(dyn Fn(f64) + Sync),
 ) -> Result<RunOutcome, ScenarioError> {
-    if scenario.monte_carlo.is_some() {
+    if is_study(scenario) {
         return Err(ScenarioError::Invalid {
-            path: "monte_carlo".into(),
-            message: "a Monte Carlo study runs with monte_carlo::run_study (rover run FILE), not as one run".into(),
+            path: if scenario.monte_carlo.is_some() { "monte_carlo" } else { "sweep.axis" }.into(),
+            message: "a study (Monte Carlo or grid) runs with monte_carlo::run_study (rover run FILE), not as one run"
+                .into(),
         });
     }
     if scenario.sweep.is_some() {

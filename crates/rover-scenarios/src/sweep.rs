@@ -37,6 +37,14 @@ pub const SOIL_SWEEP_COLUMNS: [&str; 2] = ["max_sinkage_m", "immobilised"];
 /// # Errors
 /// [`ScenarioError::Invalid`] naming the `sweep.*` field.
 pub fn slopes(sweep: &SweepConfig) -> Result<Vec<f64>, ScenarioError> {
+    let Some(sweep) = sweep.as_slope() else {
+        return Err(ScenarioError::Invalid {
+            path: "sweep".into(),
+            message:
+                "a grid of [[sweep.axis]] entries, not a slope sweep: it runs as a study (monte_carlo::Study::grid)"
+                    .into(),
+        });
+    };
     let inside = |v: f64| v.is_finite() && v.abs() < 90.0;
     if !inside(sweep.from_deg) {
         return Err(invalid("sweep.from_deg", "must be finite and strictly between -90 and 90", sweep.from_deg));
@@ -63,7 +71,13 @@ pub fn slopes(sweep: &SweepConfig) -> Result<Vec<f64>, ScenarioError> {
 pub fn at_slope(scenario: &Scenario, sweep: &SweepConfig, slope_deg: f64) -> Scenario {
     let mut variant = scenario.clone();
     variant.sweep = None;
-    variant.environment.terrain = TerrainConfig::InclinedPlane { slope_deg, uphill_deg: sweep.uphill_deg };
+    // A grid has no slope range: the scenario's own terrain's direction, else north.
+    let uphill_deg = match (sweep.as_slope(), &scenario.environment.terrain) {
+        (Some(slope), _) => slope.uphill_deg,
+        (None, TerrainConfig::InclinedPlane { uphill_deg, .. }) => *uphill_deg,
+        (None, _) => 0.0,
+    };
+    variant.environment.terrain = TerrainConfig::InclinedPlane { slope_deg, uphill_deg };
     variant
 }
 

@@ -133,8 +133,7 @@ fn a_registered_tyre_is_named_in_a_file_and_runs_like_a_builtin() {
     sweep_scenario.duration = 5.0;
     sweep_scenario.input =
         InputConfig::VoltageSchedule { segments: vec![rover_scenarios::VoltageSegment { until: 5.0, voltage: 6.0 }] };
-    sweep_scenario.sweep =
-        Some(rover_scenarios::SweepConfig { from_deg: 0.0, to_deg: 10.0, step_deg: 10.0, uphill_deg: 0.0 });
+    sweep_scenario.sweep = Some(rover_scenarios::SweepConfig::slope(0.0, 10.0, 10.0, 0.0));
     let dir = std::env::temp_dir().join(format!("rover-registry-sweep-{}", std::process::id()));
     let rows = sweep::run_sweep(&sweep_scenario, FrictionKind::Slip, &dir).unwrap();
     assert_eq!(rows.len(), 2);

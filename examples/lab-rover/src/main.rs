@@ -270,7 +270,7 @@ fn main() -> anyhow::Result<()> {
     let mut sweep = scenario.clone();
     sweep.name = "ripple-traverse-sweep".into();
     sweep.description = "The traverse on planes of 0, 10 and 20 degrees (the sweep replaces the terrain)".into();
-    sweep.sweep = Some(SweepConfig { from_deg: 0.0, to_deg: 20.0, step_deg: 10.0, uphill_deg: 0.0 });
+    sweep.sweep = Some(SweepConfig::slope(0.0, 20.0, 10.0, 0.0));
     let sweep_file = out.join("ripple-traverse-sweep.toml");
     std::fs::write(&sweep_file, rover_scenarios::to_commented_toml(&sweep)?)?;
 

@@ -236,3 +236,52 @@ fn resume_keeps_the_runs_a_journal_holds() {
     assert!(!result.join(".samples.journal").exists(), "the journal is removed once the results are in place");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_grid_of_axes_runs_shards_and_merges_like_a_study() {
+    let dir = temp_dir("grid");
+    let shown = rover(&["show", "straight-line"], &[]);
+    let text = String::from_utf8(shown.stdout).unwrap().replace("duration = 40.0", "duration = 2.0")
+        + "\n[[sweep.axis]]\npath = \"rover.mass\"\nvalues = [2.0, 3.0]\n\n[[sweep.axis]]\npath = \"rover.wheels[*].tyre.mu_max\"\nfrom = 0.5\nto = 1.0\nstep = 0.25\n";
+    let file = dir.join("grid.toml");
+    std::fs::write(&file, text).unwrap();
+    let file = file.to_str().unwrap();
+    let whole = dir.join("whole");
+    ok(&rover(&["run", file, "--friction", "slip", "--out", whole.to_str().unwrap(), "--quiet"], &[]));
+    let result = whole.join("grid").join("slip");
+    let csv = std::fs::read_to_string(result.join("sweep.csv")).unwrap();
+    let firsts: Vec<String> = csv.lines().map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",")).collect();
+    assert_eq!(
+        firsts,
+        [
+            "point,rover.mass,rover.wheels[*].tyre.mu_max",
+            "0,2,0.5",
+            "1,2,0.75",
+            "2,2,1",
+            "3,3,0.5",
+            "4,3,0.75",
+            "5,3,1"
+        ]
+    );
+    let sharded = dir.join("sharded");
+    for k in ["1/2", "2/2"] {
+        ok(&rover(
+            &["run", file, "--friction", "slip", "--out", sharded.to_str().unwrap(), "--quiet", "--shard", k],
+            &[],
+        ));
+    }
+    let parts = sharded.join("grid").join("slip").join("parts");
+    let merged = dir.join("merged");
+    ok(&rover(
+        &[
+            "merge",
+            merged.to_str().unwrap(),
+            parts.join("part-1-of-2.json").to_str().unwrap(),
+            parts.join("part-2-of-2.json").to_str().unwrap(),
+            "--quiet",
+        ],
+        &[],
+    ));
+    assert_same_files(&result, &merged);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -49,11 +49,11 @@ pub struct Aggregate {
     pub friction: String,
     /// SHA-256 of the scenario and friction model (as in the part files).
     pub scenario_hash: String,
-    /// The design.
-    pub sampling: Sampling,
-    /// Its seed.
-    pub seed: u64,
-    /// `[monte_carlo] samples` (base rows for Sobol sampling).
+    /// The design: `random`, `latin-hypercube`, `sobol` or `grid`.
+    pub design: String,
+    /// Its seed (sampled studies).
+    pub seed: Option<u64>,
+    /// `[monte_carlo] samples` (base rows for Sobol sampling; a grid's points).
     pub samples: usize,
     /// Runs made.
     pub runs: usize,
@@ -81,8 +81,8 @@ pub struct Success {
     pub runs: usize,
     /// `completed / runs`.
     pub probability: f64,
-    /// Wilson score interval at [`CONFIDENCE`].
-    pub interval: [f64; 2],
+    /// Wilson score interval at [`CONFIDENCE`] (sampled studies; none for a grid).
+    pub interval: Option<[f64; 2]>,
 }
 
 /// Quantiles of one metric.
@@ -161,10 +161,11 @@ pub fn metrics_of(rows: &[SampleRow]) -> Vec<Metric> {
 /// The aggregate of a complete study (`rows` sorted by sample, one per run).
 #[must_use]
 pub fn aggregate(study: &Study, rows: &[SampleRow]) -> Aggregate {
-    let config = study.config();
     let labels: Vec<String> = study.labels().iter().map(ToString::to_string).collect();
     let completed = rows.iter().filter(|r| r.summary.completed).count();
-    let interval = wilson(completed, rows.len(), CONFIDENCE).map_or([0.0, 1.0], |i| [i.low, i.high]);
+    // A grid's share of completed points is no estimate of a probability: no interval.
+    let interval =
+        if study.is_grid() { None } else { wilson(completed, rows.len(), CONFIDENCE).map(|i| [i.low, i.high]) };
     let metrics = metrics_of(rows);
     let column = |metric: &Metric, only_completed: bool| -> Vec<f64> {
         rows.iter().filter(|r| !only_completed || r.summary.completed).filter_map(|r| (metric.of)(&r.summary)).collect()
@@ -192,15 +193,15 @@ pub fn aggregate(study: &Study, rows: &[SampleRow]) -> Aggregate {
             spearman.push(Correlation { parameter: label.clone(), metric: metric.name.into(), rho });
         }
     }
-    let sobol = (config.sampling == Sampling::Sobol).then(|| sobol_table(study, rows, &labels, &metrics));
+    let sobol = (study.sampling() == Some(Sampling::Sobol)).then(|| sobol_table(study, rows, &labels, &metrics));
     let most_influential = influence(&metrics, &labels, &spearman, sobol.as_deref());
     Aggregate {
         scenario: study.base().name.clone(),
         friction: study.kind().name().into(),
         scenario_hash: study.hash().into(),
-        sampling: config.sampling,
-        seed: config.seed,
-        samples: config.samples,
+        design: study.design_name().into(),
+        seed: study.monte_carlo().map(|c| c.seed),
+        samples: study.monte_carlo().map_or(rows.len(), |c| c.samples),
         runs: rows.len(),
         varied: labels,
         success: Success {
@@ -218,7 +219,8 @@ pub fn aggregate(study: &Study, rows: &[SampleRow]) -> Aggregate {
 
 /// Sobol indices from the A, B and AB_k runs of each base row.
 fn sobol_table(study: &Study, rows: &[SampleRow], labels: &[String], metrics: &[Metric]) -> Vec<SobolEntry> {
-    let base = study.config().samples;
+    let Some(config) = study.monte_carlo() else { return Vec::new() };
+    let base = config.samples;
     let dims = labels.len();
     let mut table = Vec::new();
     for metric in metrics {
@@ -236,9 +238,9 @@ fn sobol_table(study: &Study, rows: &[SampleRow], labels: &[String], metrics: &[
             }
         }
         let complete = y_a.iter().chain(&y_b).chain(y_ab.iter().flatten()).all(|y| y.is_finite());
-        let seed = study.config().seed ^ 0x5b0b_0115;
+        let seed = config.seed ^ 0x5b0b_0115;
         let indices =
-            if complete { sobol_indices(&y_a, &y_b, &y_ab, study.config().bootstrap, CONFIDENCE, seed) } else { None };
+            if complete { sobol_indices(&y_a, &y_b, &y_ab, config.bootstrap, CONFIDENCE, seed) } else { None };
         // A metric that does not vary (or is missing in a run) has no indices.
         for (label, index) in labels.iter().zip(indices.into_iter().flatten()) {
             let finite = [index.first, index.total].iter().all(|v| v.is_finite());

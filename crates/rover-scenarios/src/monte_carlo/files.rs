@@ -189,7 +189,7 @@ pub fn journal_rows(dir: &Path, shard: Option<Shard>) -> usize {
 pub fn write_results(dir: &Path, study: &Study, rows: &[SampleRow]) -> Result<Aggregate, ScenarioError> {
     fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
     let aggregate = aggregate(study, rows);
-    let path = dir.join("samples.csv");
+    let path = dir.join(study.table_name());
     let mut file = AtomicFile::create(&path)?;
     file.writer().write_all(samples_csv(study, rows).as_bytes()).map_err(|e| io_error(&path, e))?;
     file.commit()?;
@@ -200,9 +200,9 @@ pub fn write_results(dir: &Path, study: &Study, rows: &[SampleRow]) -> Result<Ag
 /// The text of `samples.csv`.
 #[must_use]
 pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
-    let sobol = study.config().sampling == super::Sampling::Sobol;
+    let sobol = study.sampling() == Some(super::Sampling::Sobol);
     let soil = !rows.is_empty() && rows.iter().all(|r| r.summary.soil.is_some());
-    let mut header: Vec<String> = vec!["sample".into()];
+    let mut header: Vec<String> = vec![if study.is_grid() { "point" } else { "sample" }.into()];
     if sobol {
         header.push("matrix".into());
     }

@@ -1,5 +1,6 @@
-//! Monte Carlo studies: a scenario run once per sample, with the fields of its
-//! `[monte_carlo]` table drawn from their distributions (`docs/monte-carlo.md`).
+//! Studies: a scenario run once per sample, with the fields of its `[monte_carlo]` table
+//! drawn from their distributions, or once per point of the grid its `[[sweep.axis]]`
+//! entries span (`docs/monte-carlo.md`). Both run, shard and merge the same way.
 //!
 //! [`Study::new`] checks everything first: every key path names a numeric field, every
 //! distribution's support lies in that field's valid range (found by asking the scenario's
@@ -29,17 +30,25 @@ use crate::{FrictionKind, Scenario, ScenarioError};
 /// A planned study: the scenario, its varied fields and the design, all checked.
 #[derive(Debug, Clone)]
 pub struct Study {
-    /// The scenario without its `[monte_carlo]` table (what each sample changes).
+    /// The scenario without its `[monte_carlo]` or `[sweep]` table (what each run changes).
     base: Scenario,
-    /// `base` as TOML, into which each sample's values are written.
+    /// `base` as TOML, into which each run's values are written.
     doc: Table,
-    config: MonteCarloConfig,
+    plan: Plan,
     fields: Vec<Field>,
-    design: Design,
     kind: FrictionKind,
     /// The scenario file (with its `[monte_carlo]` table) as `rover show` would print it.
     scenario_toml: String,
     hash: String,
+}
+
+/// Where the runs' values come from.
+#[derive(Debug, Clone)]
+enum Plan {
+    /// Drawn: the `[monte_carlo]` table and its design.
+    Sampled { config: MonteCarloConfig, design: Design },
+    /// Every point of a grid: each axis's values; the last axis varies fastest.
+    Grid { axes: Vec<Vec<f64>> },
 }
 
 /// One varied field, resolved.
@@ -50,7 +59,10 @@ struct Field {
     /// The concrete paths (`[*]` expanded).
     paths: Vec<String>,
     integer: bool,
-    distribution: Distribution,
+    /// Its distribution (a sampled study's fields).
+    distribution: Option<Distribution>,
+    /// The entry as the file gives it, for the page.
+    description: String,
 }
 
 /// One finished sample: its index, its values (one per varied field) and its run's summary.
@@ -65,16 +77,22 @@ pub struct SampleRow {
 }
 
 impl Study {
-    /// Plans the study of `scenario` (which must have a `[monte_carlo]` table) with `kind`.
+    /// Plans the study of `scenario` with `kind`: its `[monte_carlo]` table, or the grid of
+    /// its `[[sweep.axis]]` entries.
     ///
     /// # Errors
-    /// [`ScenarioError::Invalid`] naming the `monte_carlo.*` entry at fault and, for a value
-    /// outside a field's range, the field's own rule.
+    /// [`ScenarioError::Invalid`] naming the `monte_carlo.*` or `sweep.axis[k].*` entry at
+    /// fault and, for a value outside a field's range, the field's own rule.
     pub fn new(scenario: &Scenario, kind: FrictionKind) -> Result<Self, ScenarioError> {
+        if scenario.monte_carlo.is_none()
+            && let Some(crate::SweepConfig::Grid(axes)) = &scenario.sweep
+        {
+            return Self::grid(scenario, axes, kind);
+        }
         let config = scenario
             .monte_carlo
             .clone()
-            .ok_or_else(|| invalid("monte_carlo", "the scenario has no [monte_carlo] table"))?;
+            .ok_or_else(|| invalid("monte_carlo", "the scenario has no [monte_carlo] table and no [[sweep.axis]]"))?;
         if scenario.sweep.is_some() {
             return Err(invalid("monte_carlo", "a scenario has either a [sweep] or a [monte_carlo] table, not both"));
         }
@@ -92,8 +110,42 @@ impl Study {
         }
         let design = Design::new(config.sampling, config.seed, config.samples, config.vary.len())
             .map_err(|e| crate::error::at("monte_carlo", e))?;
+        let mut study = Self::empty(scenario, kind, Plan::Sampled { config: config.clone(), design })?;
+        for (index, vary) in config.vary.iter().enumerate() {
+            let field = study.plan_field(index, vary)?;
+            study.fields.push(field);
+        }
+        study.check_distinct("monte_carlo.vary")?;
+        Ok(study)
+    }
+
+    /// The grid study of `axes`.
+    fn grid(scenario: &Scenario, axes: &[crate::SweepAxis], kind: FrictionKind) -> Result<Self, ScenarioError> {
+        if axes.is_empty() {
+            return Err(invalid("sweep.axis", "give at least one [[sweep.axis]] entry"));
+        }
+        let mut study = Self::empty(scenario, kind, Plan::Grid { axes: Vec::new() })?;
+        let mut values = Vec::new();
+        let mut points: usize = 1;
+        for (index, axis) in axes.iter().enumerate() {
+            let (field, axis_values) = study.plan_axis(index, axis)?;
+            points = points.saturating_mul(axis_values.len());
+            if points > MAX_GRID_POINTS {
+                return Err(invalid("sweep.axis", &format!("the grid has more than {MAX_GRID_POINTS} points")));
+            }
+            study.fields.push(field);
+            values.push(axis_values);
+        }
+        study.plan = Plan::Grid { axes: values };
+        study.check_distinct("sweep.axis")?;
+        Ok(study)
+    }
+
+    /// The study with no fields yet: the base scenario, checked, as TOML.
+    fn empty(scenario: &Scenario, kind: FrictionKind, plan: Plan) -> Result<Self, ScenarioError> {
         let mut base = scenario.clone();
         base.monte_carlo = None;
+        base.sweep = None;
         // The base scenario itself must be valid: every range below is relative to it.
         crate::prepare(&base, kind)?;
         let doc = match toml::Value::try_from(&base) {
@@ -102,35 +154,81 @@ impl Study {
         };
         let scenario_toml = crate::to_toml(scenario)?;
         let hash = scenario_hash(&scenario_toml, kind);
-        let mut study = Self { base, doc, config, fields: Vec::new(), design, kind, scenario_toml, hash };
-        for (index, vary) in study.config.vary.clone().iter().enumerate() {
-            let field = study.plan_field(index, vary)?;
-            study.fields.push(field);
-        }
-        let mut labels: Vec<&str> = study.fields.iter().map(|f| f.label.as_str()).collect();
+        Ok(Self { base, doc, plan, fields: Vec::new(), kind, scenario_toml, hash })
+    }
+
+    /// No field may be varied twice.
+    fn check_distinct(&self, table: &str) -> Result<(), ScenarioError> {
+        let mut labels: Vec<&str> = self.fields.iter().map(|f| f.label.as_str()).collect();
         labels.sort_unstable();
         if let Some(pair) = labels.windows(2).find(|w| w[0] == w[1]) {
-            return Err(invalid("monte_carlo.vary", &format!("{} is varied twice", pair[0])));
+            return Err(invalid(table, &format!("{} is varied twice", pair[0])));
         }
-        Ok(study)
+        Ok(())
     }
 
     /// The number of runs (for Sobol sampling, `samples * (fields + 2)`).
     #[must_use]
     pub fn runs(&self) -> usize {
-        self.design.runs()
+        match &self.plan {
+            Plan::Sampled { design, .. } => design.runs(),
+            Plan::Grid { axes } => axes.iter().map(Vec::len).product(),
+        }
+    }
+
+    /// Whether the study is a grid (`[[sweep.axis]]`) rather than sampled.
+    #[must_use]
+    pub fn is_grid(&self) -> bool {
+        matches!(self.plan, Plan::Grid { .. })
+    }
+
+    /// The design: `random`, `latin-hypercube`, `sobol` or `grid`.
+    #[must_use]
+    pub fn design_name(&self) -> &'static str {
+        match &self.plan {
+            Plan::Sampled { config, .. } => match config.sampling {
+                Sampling::Random => "random",
+                Sampling::LatinHypercube => "latin-hypercube",
+                Sampling::Sobol => "sobol",
+            },
+            Plan::Grid { .. } => "grid",
+        }
+    }
+
+    /// The sampling of a sampled study.
+    #[must_use]
+    pub fn sampling(&self) -> Option<Sampling> {
+        match &self.plan {
+            Plan::Sampled { config, .. } => Some(config.sampling),
+            Plan::Grid { .. } => None,
+        }
+    }
+
+    /// The `[monte_carlo]` table of a sampled study.
+    #[must_use]
+    pub fn monte_carlo(&self) -> Option<&MonteCarloConfig> {
+        match &self.plan {
+            Plan::Sampled { config, .. } => Some(config),
+            Plan::Grid { .. } => None,
+        }
+    }
+
+    /// The name of the table of runs: `samples.csv`, or `sweep.csv` for a grid.
+    #[must_use]
+    pub fn table_name(&self) -> &'static str {
+        if self.is_grid() { "sweep.csv" } else { "samples.csv" }
+    }
+
+    /// Each varied field's key path and its entry as the file gives it.
+    #[must_use]
+    pub fn field_descriptions(&self) -> Vec<(&str, &str)> {
+        self.fields.iter().map(|f| (f.label.as_str(), f.description.as_str())).collect()
     }
 
     /// The friction model.
     #[must_use]
     pub fn kind(&self) -> FrictionKind {
         self.kind
-    }
-
-    /// The `[monte_carlo]` table.
-    #[must_use]
-    pub fn config(&self) -> &MonteCarloConfig {
-        &self.config
     }
 
     /// The scenario without its `[monte_carlo]` table.
@@ -162,15 +260,32 @@ impl Study {
     /// sampling).
     #[must_use]
     pub fn role(&self, sample: usize) -> Role {
-        self.design.role(sample)
+        match &self.plan {
+            Plan::Sampled { design, .. } => design.role(sample),
+            Plan::Grid { .. } => Role::Base { row: sample },
+        }
     }
 
     /// The varied fields' values of run `sample`.
     #[must_use]
     pub fn values(&self, sample: usize) -> Vec<f64> {
-        let mut unit = vec![0.0; self.fields.len()];
-        self.design.unit_point(sample, &mut unit);
-        self.fields.iter().zip(&unit).map(|(field, &u)| field.value(u)).collect()
+        match &self.plan {
+            Plan::Sampled { design, .. } => {
+                let mut unit = vec![0.0; self.fields.len()];
+                design.unit_point(sample, &mut unit);
+                self.fields.iter().zip(&unit).map(|(field, &u)| field.value(u)).collect()
+            }
+            Plan::Grid { axes } => {
+                // Mixed radix, the last axis fastest.
+                let mut rest = sample;
+                let mut values = vec![0.0; axes.len()];
+                for (value, axis) in values.iter_mut().zip(axes).rev() {
+                    *value = axis[rest % axis.len()];
+                    rest /= axis.len();
+                }
+                values
+            }
+        }
     }
 
     /// The scenario of run `sample`.
@@ -299,7 +414,63 @@ impl Study {
         };
         let planned = Distribution::validate(&distribution);
         planned.map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
-        Ok(Field { label, paths: target.paths, integer: target.integer, distribution })
+        let description = describe_vary(vary);
+        Ok(Field { label, paths: target.paths, integer: target.integer, distribution: Some(distribution), description })
+    }
+
+    /// Resolves axis `index` of a grid and checks each of its values.
+    fn plan_axis(&self, index: usize, axis: &crate::SweepAxis) -> Result<(Field, Vec<f64>), ScenarioError> {
+        let at = |key: &str| format!("sweep.axis[{index}].{key}");
+        let label = axis.path.clone();
+        let target = key_path::resolve(&self.doc, &label).map_err(|message| invalid(&at("path"), &message))?;
+        let values = match (&axis.values, axis.from, axis.to, axis.step) {
+            (Some(values), None, None, None) => {
+                if values.is_empty() {
+                    return Err(invalid(&at("values"), "give at least one value"));
+                }
+                values.clone()
+            }
+            (None, Some(from), Some(to), Some(step)) => {
+                for (key, v) in [("from", from), ("to", to), ("step", step)] {
+                    if !v.is_finite() {
+                        return Err(invalid(&at(key), &format!("must be finite, got {v}")));
+                    }
+                }
+                if step <= 0.0 {
+                    return Err(invalid(&at("step"), &format!("must be greater than 0, got {step}")));
+                }
+                if to < from {
+                    return Err(invalid(&at("to"), &format!("must be at least from = {from}, got {to}")));
+                }
+                let count = ((to - from) / step + 1e-9).floor() + 1.0;
+                if count > MAX_GRID_POINTS as f64 {
+                    return Err(invalid(&at("step"), &format!("must give at most {MAX_GRID_POINTS} values")));
+                }
+                // From the index, so that small steps do not accumulate rounding.
+                (0..count as usize).map(|k| from + k as f64 * step).collect()
+            }
+            _ => {
+                return Err(invalid(
+                    &format!("sweep.axis[{index}]"),
+                    "give either values = [...] or from, to and step (not both, not part of a range)",
+                ));
+            }
+        };
+        for (k, &value) in values.iter().enumerate() {
+            let key = if axis.values.is_some() { format!("values[{k}]") } else { "from".into() };
+            if !value.is_finite() || (target.integer && value.fract() != 0.0) {
+                let rule = if target.integer { "a whole number" } else { "finite" };
+                return Err(invalid(&at(&key), &format!("must be {rule} ({label}), got {value}")));
+            }
+            self.check_one(&target, value)
+                .map_err(|e| invalid(&at(&key), &format!("{value} is outside the valid range of {label}: {e}")))?;
+        }
+        let description = match (&axis.values, axis.from, axis.to, axis.step) {
+            (Some(v), ..) => format!("values = {v:?}"),
+            (None, Some(from), Some(to), Some(step)) => format!("from {from} to {to} in steps of {step}"),
+            _ => String::new(),
+        };
+        Ok((Field { label, paths: target.paths, integer: target.integer, distribution: None, description }, values))
     }
 
     /// The valid range of a field around `centre` (valid), as far as `2^6` spreads either
@@ -335,9 +506,32 @@ impl Study {
     }
 }
 
+/// The most points a grid may have.
+pub const MAX_GRID_POINTS: usize = 10_000_000;
+
+/// A `[[monte_carlo.vary]]` entry in words, for the page.
+fn describe_vary(vary: &VaryConfig) -> String {
+    let bounds = |low: &Option<f64>, high: &Option<f64>| match (low, high) {
+        (None, None) => ", truncated to the field's valid range".to_string(),
+        (l, h) => format!(
+            ", truncated to [{}, {}]",
+            l.map_or("its valid minimum".into(), |v| v.to_string()),
+            h.map_or("its valid maximum".into(), |v| v.to_string())
+        ),
+    };
+    match vary {
+        VaryConfig::Uniform { low, high, .. } => format!("uniform on [{low}, {high}]"),
+        VaryConfig::Normal { mean, sd, low, high, .. } => format!("normal, mean {mean}, sd {sd}{}", bounds(low, high)),
+        VaryConfig::Lognormal { mu, sigma, low, high, .. } => {
+            format!("log-normal, ln of it normal with mean {mu} and sd {sigma}{}", bounds(low, high))
+        }
+        VaryConfig::Choice { values, .. } => format!("one of {values:?}"),
+    }
+}
+
 impl Field {
     fn value(&self, u: f64) -> f64 {
-        let x = self.distribution.quantile(u);
+        let x = self.distribution.as_ref().map_or(f64::NAN, |d| d.quantile(u));
         if self.integer { x.round() } else { x }
     }
 }

@@ -1,7 +1,8 @@
 //! The paper's closed-loop claims (section IV-B and IV-C) as tests, and closed-loop bad input.
 
 use rover_scenarios::{
-    Discard, FrictionKind, InputConfig, RunObserver, Scenario, ScenarioError, TerrainConfig, builtin, prepare, run,
+    Discard, FrictionKind, InputConfig, RunObserver, Scenario, ScenarioError, SweepConfig, TerrainConfig, builtin,
+    prepare, run,
 };
 use rover_sim::Snapshot;
 
@@ -119,11 +120,11 @@ fn closed_loop_bad_input_names_the_field() {
 #[test]
 fn sweep_ranges_are_validated() {
     let mut scenario = builtin("slope-sweep").unwrap();
-    scenario.sweep.as_mut().unwrap().step_deg = 0.0;
+    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().step_deg = 0.0;
     let e = rover_scenarios::validate(&scenario, FrictionKind::Slip).unwrap_err().to_string();
     assert!(e.starts_with("sweep.step_deg:"), "{e}");
-    scenario.sweep.as_mut().unwrap().step_deg = 1.0;
-    scenario.sweep.as_mut().unwrap().to_deg = 90.0;
+    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().step_deg = 1.0;
+    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().to_deg = 90.0;
     let e = rover_scenarios::validate(&scenario, FrictionKind::Slip).unwrap_err().to_string();
     assert!(e.starts_with("sweep.to_deg:"), "{e}");
     let slopes = rover_scenarios::sweep::slopes(builtin("slope-sweep").unwrap().sweep.as_ref().unwrap()).unwrap();
@@ -137,8 +138,8 @@ fn a_resumed_sweep_keeps_finished_runs_and_gives_the_same_table() {
     use rover_scenarios::sweep::{run_sweep, run_sweep_with, summary_path};
     let mut scenario = builtin("slope-sweep").unwrap();
     scenario.duration = 2.0;
-    scenario.sweep.as_mut().unwrap().step_deg = 10.0;
-    scenario.sweep.as_mut().unwrap().to_deg = 20.0;
+    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().step_deg = 10.0;
+    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().to_deg = 20.0;
     let dir = std::env::temp_dir().join(format!("rover-resume-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     run_sweep(&scenario, FrictionKind::Torque, &dir).unwrap();

@@ -137,7 +137,7 @@ static DOCUMENTS: LazyLock<Vec<(String, Table)>> = LazyLock::new(|| {
     common::coverage_scenarios()
         .into_iter()
         .map(|(label, mut scenario)| {
-            if let Some(sweep) = scenario.sweep.as_mut() {
+            if let Some(sweep) = scenario.sweep.as_mut().and_then(rover_scenarios::SweepConfig::as_slope_mut) {
                 sweep.step_deg = (sweep.to_deg - sweep.from_deg) / 2.0;
             }
             (label, to_toml(&scenario).unwrap().parse::<Table>().unwrap())

@@ -181,8 +181,8 @@ fn a_heavier_rover_draws_more_energy_and_the_aggregate_ranks_it_first() {
     assert_eq!(a.success.completed, 24);
     // Wilson's interval for n successes in n trials is [n / (n + z^2), 1].
     let z2 = 1.959_963_984_540_054_f64.powi(2);
-    assert!((a.success.interval[0] - 24.0 / (24.0 + z2)).abs() < 1e-12, "{:?}", a.success.interval);
-    assert!((a.success.interval[1] - 1.0).abs() < 1e-12, "{:?}", a.success.interval);
+    assert!((a.success.interval.unwrap()[0] - 24.0 / (24.0 + z2)).abs() < 1e-12, "{:?}", a.success.interval);
+    assert!((a.success.interval.unwrap()[1] - 1.0).abs() < 1e-12, "{:?}", a.success.interval);
 }
 
 #[test]
@@ -205,4 +205,59 @@ fn sobol_indices_of_an_additive_response_match_the_variance_shares() {
     assert!(mass.total_interval[0] <= mass.total && mass.total <= mass.total_interval[1]);
     let air = entry("environment.air_density");
     assert!(air.total < 0.05, "{air:?}");
+}
+
+fn axis(path: &str, from: f64, to: f64, step: f64) -> rover_scenarios::SweepAxis {
+    rover_scenarios::SweepAxis { path: path.into(), values: None, from: Some(from), to: Some(to), step: Some(step) }
+}
+
+#[test]
+fn the_slope_sweep_as_one_grid_axis_gives_the_same_runs() {
+    // The slope sweep's four keys are a shorthand for one axis on the inclined plane's slope.
+    use rover_scenarios::SweepConfig;
+    let mut legacy = builtin("slope-sweep").unwrap();
+    legacy.sweep = Some(SweepConfig::slope(0.0, 30.0, 10.0, 90.0));
+    let dir = std::env::temp_dir().join(format!("rover-grid-legacy-{}", std::process::id()));
+    let rows = rover_scenarios::sweep::run_sweep(&legacy, FrictionKind::Slip, &dir).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let mut grid = builtin("slope-sweep").unwrap();
+    grid.sweep = Some(SweepConfig::Grid(vec![axis("environment.terrain.slope_deg", 0.0, 30.0, 10.0)]));
+    let study = Study::new(&grid, FrictionKind::Slip).unwrap();
+    assert!(study.is_grid() && study.runs() == 4);
+    for (point, (slope, summary)) in rows.iter().enumerate() {
+        let row = study.run_quietly(point).unwrap();
+        assert_eq!(row.values, vec![*slope]);
+        assert_eq!(&row.summary, summary, "slope {slope}");
+    }
+}
+
+#[test]
+fn grid_axes_combine_last_fastest_and_bad_axes_are_refused_by_entry() {
+    use rover_scenarios::{SweepAxis, SweepConfig};
+    let mut scenario = builtin("straight-line").unwrap();
+    scenario.duration = 1.0;
+    let listed =
+        SweepAxis { path: "rover.mass".into(), values: Some(vec![2.0, 3.0]), from: None, to: None, step: None };
+    scenario.sweep = Some(SweepConfig::Grid(vec![listed.clone(), axis("rover.cog_height", 0.05, 0.15, 0.05)]));
+    let study = Study::new(&scenario, FrictionKind::Torque).unwrap();
+    let points: Vec<Vec<f64>> = (0..study.runs()).map(|i| study.values(i)).collect();
+    let expected: Vec<Vec<f64>> = [2.0, 3.0].iter().flat_map(|&m| [0.05, 0.1, 0.15].map(|h| vec![m, h])).collect();
+    assert_eq!(points.len(), 6);
+    for (p, e) in points.iter().zip(&expected) {
+        assert!((p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15, "{points:?}");
+    }
+    let refused = |axes: Vec<SweepAxis>| {
+        let mut s = scenario.clone();
+        s.sweep = Some(SweepConfig::Grid(axes));
+        invalid_path(Study::new(&s, FrictionKind::Torque).unwrap_err())
+    };
+    let message = refused(vec![axis("rover.mass", -1.0, 2.0, 1.0)]);
+    assert!(message.starts_with("sweep.axis[0].from: -1 is outside the valid range of rover.mass"), "{message}");
+    let message = refused(vec![listed.clone(), axis("rover.cog_height", 0.1, 0.05, 0.01)]);
+    assert!(message.starts_with("sweep.axis[1].to: must be at least from"), "{message}");
+    let mut both = listed.clone();
+    both.from = Some(1.0);
+    assert!(refused(vec![both]).starts_with("sweep.axis[0]: give either values"));
+    let message = refused(vec![SweepAxis { path: "rover.nope".into(), ..listed }]);
+    assert!(message.starts_with("sweep.axis[0].path: rover.nope: no such field"), "{message}");
 }

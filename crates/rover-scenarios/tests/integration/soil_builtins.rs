@@ -71,7 +71,7 @@ fn the_soil_slope_sweep_climbs_straight_up_a_soil_laid_as_ground() {
     assert!(scenario.environment.soil.ground.as_deref().is_some_and(|g| rover_terramechanics::named(g).is_ok()));
     let InputConfig::Autopilot { waypoints, .. } = &scenario.input else { panic!("closed loop") };
     // Straight up the slope: the waypoints lie along the uphill direction.
-    let uphill = sweep_config.uphill_deg.to_radians();
+    let uphill = sweep_config.as_slope().unwrap().uphill_deg.to_radians();
     for w in waypoints {
         assert!((w.y * uphill.cos() - w.x * uphill.sin()).abs() < 1e-12, "{w:?} off the fall line");
     }
@@ -84,7 +84,7 @@ fn on_soil_a_steeper_climb_costs_more_and_the_steepest_fails() {
     // climb slips more and draws more energy; no soil of the catalogue carries the rover up
     // 30 degrees, which the slip model climbs on rigid ground.
     let scenario = builtin("soil-slope-sweep").unwrap();
-    let config = scenario.sweep.unwrap();
+    let config = scenario.sweep.clone().unwrap();
     let at = |slope: f64, kind: FrictionKind| {
         let point = sweep::at_slope(&scenario, &config, slope);
         run(&point, kind, &mut Discard).unwrap()
@@ -103,7 +103,7 @@ fn a_soil_sweep_table_gives_each_slopes_largest_sinkage_and_whether_it_stuck() {
     // The rows of sweep.csv, by the rows' summaries: a soil sweep adds `max_sinkage_m` and
     // `immobilised` before `failure`; a rigid sweep's columns are unchanged.
     let scenario = builtin("soil-slope-sweep").unwrap();
-    let config = scenario.sweep.unwrap();
+    let config = scenario.sweep.clone().unwrap();
     let rows = |kind: FrictionKind| -> Vec<(f64, RunSummary)> {
         [0.0, 30.0]
             .iter()
