@@ -1,0 +1,47 @@
+//! Writing results (docs/performance.md, "Writing the time series"): the straight line's
+//! time series on the slip model (4 001 rows of 57 numbers) formatted as `timeseries.csv`
+//! formats it, and the whole run written to a directory as `rover run` writes it.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rover_scenarios::output::{TimeseriesColumns, push_number};
+use rover_scenarios::{FrictionKind, builtin, run, run_to_dir};
+
+fn output(c: &mut Criterion) {
+    let scenario = builtin("straight-line").unwrap();
+    let kind = FrictionKind::Slip;
+    let mut columns = TimeseriesColumns::default();
+    run(&scenario, kind, &mut columns).unwrap();
+    let rows = columns.values[0].len();
+    let mut group = c.benchmark_group("output");
+    // The rows' numbers, as `TimeseriesWriter::record` lays them out, into one string.
+    group.throughput(Throughput::Elements((rows * columns.values.len()) as u64));
+    let mut text = String::with_capacity(5 << 20);
+    group.bench_function("straight-line/slip/rows", |b| {
+        b.iter(|| {
+            text.clear();
+            for i in 0..rows {
+                for (j, column) in columns.values.iter().enumerate() {
+                    if j > 0 {
+                        text.push(',');
+                    }
+                    push_number(&mut text, black_box(column[i]));
+                }
+                text.push('\n');
+            }
+            text.len()
+        });
+    });
+    // The run simulated and written (`timeseries.csv` and `summary.json`, each synced and
+    // renamed into place over the previous iteration's).
+    group.throughput(Throughput::Elements(rows as u64));
+    group.sample_size(20);
+    let dir = std::env::temp_dir().join(format!("rover-bench-output-{}", std::process::id()));
+    group.bench_function("straight-line/slip/written-run", |b| b.iter(|| run_to_dir(&scenario, kind, &dir).unwrap()));
+    group.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, output);
+criterion_main!(benches);
