@@ -2,6 +2,7 @@
 //! time series on the slip model (4 001 rows of 57 numbers) formatted as `timeseries.csv`
 //! formats it, and the whole run written to a directory as `rover run` writes it.
 
+use std::fmt::Write as _;
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -17,22 +18,25 @@ fn output(c: &mut Criterion) {
     let mut group = c.benchmark_group("output");
     // The rows' numbers, as `TimeseriesWriter::record` lays them out, into one string.
     group.throughput(Throughput::Elements((rows * columns.values.len()) as u64));
+    // `rows-std`: the same by the standard library's formatting, the formatter before zmij.
     let mut text = String::with_capacity(5 << 20);
-    group.bench_function("straight-line/slip/rows", |b| {
-        b.iter(|| {
-            text.clear();
-            for i in 0..rows {
-                for (j, column) in columns.values.iter().enumerate() {
-                    if j > 0 {
-                        text.push(',');
+    for (name, format) in [("rows", push_number as fn(&mut String, f64)), ("rows-std", push_number_by_std)] {
+        group.bench_function(format!("straight-line/slip/{name}"), |b| {
+            b.iter(|| {
+                text.clear();
+                for i in 0..rows {
+                    for (j, column) in columns.values.iter().enumerate() {
+                        if j > 0 {
+                            text.push(',');
+                        }
+                        format(&mut text, black_box(column[i]));
                     }
-                    push_number(&mut text, black_box(column[i]));
+                    text.push('\n');
                 }
-                text.push('\n');
-            }
-            text.len()
+                text.len()
+            });
         });
-    });
+    }
     // The run simulated and written (`timeseries.csv` and `summary.json`, each synced and
     // renamed into place over the previous iteration's).
     group.throughput(Throughput::Elements(rows as u64));
@@ -41,6 +45,16 @@ fn output(c: &mut Criterion) {
     group.bench_function("straight-line/slip/written-run", |b| b.iter(|| run_to_dir(&scenario, kind, &dir).unwrap()));
     group.finish();
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `push_number` as it was before zmij: `{value}` where plain decimal is short, `{value:e}`
+/// elsewhere (the same bytes).
+fn push_number_by_std(out: &mut String, value: f64) {
+    if value == 0.0 || (1e-5..1e15).contains(&value.abs()) {
+        let _ = write!(out, "{value}");
+    } else {
+        let _ = write!(out, "{value:e}");
+    }
 }
 
 criterion_group!(benches, output);

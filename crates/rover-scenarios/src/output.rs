@@ -127,14 +127,153 @@ pub fn timeseries_header(layout: &RowLayout) -> String {
     header.join(",")
 }
 
-/// Formats a number so that it reads back exactly, in plain decimal where that is short.
+/// Formats a number so that it reads back exactly, in plain decimal where that is short:
+/// the shortest digits that round-trip (the closest to `value` of those), laid out as
+/// `{value}` (Rust's `Display`) lays them out when `value` is 0 or `1e-5 <= |value| < 1e15`
+/// (`0`, `-0`, `1`, `0.00001`, `123.25`) and as `{value:e}` (`LowerExp`) elsewhere
+/// (`1.5e-7`, `-2e20`, `5e-324`, `NaN`, `inf`), byte for byte.
+///
+/// The digits are `zmij`'s (Schubfach), several times faster than the standard library's
+/// formatting (docs/performance.md, "Writing the time series"). Both find the shortest
+/// digits that round-trip, and the closest of those. Where two are equally close (the value
+/// exactly halfway between them) zmij takes the even one and the standard library the upper
+/// one (`2.9802322387695312e-8` against `2.9802322387695313e-8` for 2^-25): `halfway_form`
+/// finds those values, rare in a time series, and they go to the standard library. The
+/// rest is layout: zmij writes `1.0`, `1e+16` and `1234000000000000.0` where Rust writes
+/// `1`, `1e16` and `1.234e15`. The integration test `number_format.rs` checks all of it
+/// against `write!` on random bit patterns, ties and the edge cases.
 pub fn push_number(out: &mut String, value: f64) {
-    let magnitude = value.abs();
-    if value == 0.0 || (1e-5..1e15).contains(&magnitude) {
+    if !value.is_finite() {
+        out.push_str(if value.is_nan() {
+            "NaN"
+        } else if value > 0.0 {
+            "inf"
+        } else {
+            "-inf"
+        });
+        return;
+    }
+    let mut buffer = zmij::Buffer::new();
+    let text = buffer.format_finite(value);
+    if let Some(halfway) = halfway_form(value)
+        && ends_halfway(text, halfway)
+    {
+        push_number_by_std(out, value);
+        return;
+    }
+    if is_plain(value) {
+        // zmij writes decimal exponents -5 to 15 in plain decimal, integers with a `.0`.
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        return;
+    }
+    // The `e` is at most 5 bytes from the end (`e-324`): a search from there.
+    match text.bytes().rposition(|byte| byte == b'e') {
+        Some(at) => {
+            // `1.5e-7`, `2e+20`: LowerExp has the same mantissa and no `+`.
+            let (mantissa, exponent) = text.split_at(at + 1);
+            out.push_str(mantissa);
+            out.push_str(exponent.strip_prefix('+').unwrap_or(exponent));
+        }
+        None => push_scientific(out, text),
+    }
+}
+
+/// Whether [`push_number`] writes `value` in plain decimal.
+fn is_plain(value: f64) -> bool {
+    value == 0.0 || (1e-5..1e15).contains(&value.abs())
+}
+
+/// [`push_number`] by the standard library's formatting (what it was before zmij).
+fn push_number_by_std(out: &mut String, value: f64) {
+    if is_plain(value) {
         let _ = write!(out, "{value}");
     } else {
         let _ = write!(out, "{value:e}");
     }
+}
+
+/// Writes `text`, zmij's plain decimal of a number of at least 1 in magnitude
+/// (`-1234000000000000.0`, `1000000000000000.1`: the decimal exponent 15, the one above
+/// `push_number`'s plain range that zmij still writes plain), in `LowerExp`'s layout
+/// (`-1.234e15`, `1.0000000000000001e15`).
+fn push_scientific(out: &mut String, text: &str) {
+    let (sign, unsigned) = text.strip_prefix('-').map_or(("", text), |rest| ("-", rest));
+    let (integer, fraction) = unsigned.split_once('.').unwrap_or((unsigned, ""));
+    let fraction = fraction.trim_end_matches('0');
+    let (lead, rest) = integer.split_at(1);
+    out.push_str(sign);
+    out.push_str(lead);
+    if fraction.is_empty() {
+        let rest = rest.trim_end_matches('0');
+        if !rest.is_empty() {
+            out.push('.');
+            out.push_str(rest);
+        }
+    } else {
+        out.push('.');
+        out.push_str(rest);
+        out.push_str(fraction);
+    }
+    let _ = write!(out, "e{}", integer.len() - 1);
+}
+
+/// 5^k for k = 0..=27, the powers that fit a `u64`.
+const POW5: [u64; 28] = {
+    let mut table = [1; 28];
+    let mut k = 1;
+    while k < 28 {
+        table[k] = table[k - 1] * 5;
+        k += 1;
+    }
+    table
+};
+
+/// `|value|` as `(t, q)` with `|value| = (t / 2) 10^q`, `t` odd, when there are such
+/// integers (`t` within a `u64`): the values exactly halfway between the decimals
+/// `(t - 1) / 2 x 10^q` and `(t + 1) / 2 x 10^q`, those whose exact decimal expansion is
+/// short (the digits of `5 t`, at most 20). With `|value| = m 2^e`, `m` odd,
+/// `m 2^e = t 5^q 2^(q - 1)` holds if and only if `q = e + 1` and `m = t 5^q` (for
+/// `q >= 0`) or `t = m 5^-q` (for `q < 0`). A value whose 53 bits are all significant has
+/// this form only from 2^46 (about 7e13) up: `m 5^-q` within 64 bits needs `-q <= 5`.
+fn halfway_form(value: f64) -> Option<(u64, i32)> {
+    let bits = value.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if biased == 0 { (fraction, -1074) } else { (fraction | (1 << 52), biased - 1075) };
+    if m == 0 {
+        return None;
+    }
+    let zeros = m.trailing_zeros();
+    let (m, q) = (m >> zeros, e + zeros as i32 + 1);
+    let power = *POW5.get(q.unsigned_abs() as usize)?;
+    if q >= 0 { m.is_multiple_of(power).then_some((m / power, q)) } else { m.checked_mul(power).map(|t| (t, q)) }
+}
+
+/// Whether zmij's `text` ends on either decimal next to `value` = `(t / 2) 10^q` (the
+/// [`halfway_form`] of the value it was written from): its last digit stands for `10^q`
+/// and its digits, read as an integer, are `(t - 1) / 2` or `(t + 1) / 2`.
+fn ends_halfway(text: &str, (t, q): (u64, i32)) -> bool {
+    let mantissa = text.split_once('e').map_or(text, |(mantissa, _)| mantissa);
+    let exponent: i32 = text.split_once('e').map_or(0, |(_, exponent)| exponent.parse().unwrap_or(0));
+    let mut digits = 0_u64;
+    let mut decimals = 0_i32;
+    let mut after_point = false;
+    for byte in mantissa.bytes() {
+        match byte {
+            b'0'..=b'9' => {
+                digits = digits * 10 + u64::from(byte - b'0');
+                decimals += i32::from(after_point);
+            }
+            b'.' => after_point = true,
+            _ => {}
+        }
+    }
+    let mut last = exponent - decimals;
+    while digits != 0 && digits.is_multiple_of(10) {
+        digits /= 10;
+        last += 1;
+    }
+    last == q && (digits == t / 2 || digits == t / 2 + 1)
 }
 
 impl RunObserver for TimeseriesWriter {
