@@ -166,14 +166,14 @@ pub fn push_number(out: &mut String, value: f64) {
         out.push_str(text.strip_suffix(".0").unwrap_or(text));
         return;
     }
-    // The `e` is at most 5 bytes from the end (`e-324`): a search from there.
+    // The `e` is at most 5 bytes from the end (`e-324`): a search from there. LowerExp has
+    // the same mantissa and exponent, without the `+` of `2e+20`.
     match text.bytes().rposition(|byte| byte == b'e') {
-        Some(at) => {
-            // `1.5e-7`, `2e+20`: LowerExp has the same mantissa and no `+`.
-            let (mantissa, exponent) = text.split_at(at + 1);
-            out.push_str(mantissa);
-            out.push_str(exponent.strip_prefix('+').unwrap_or(exponent));
+        Some(at) if text.as_bytes()[at + 1] == b'+' => {
+            out.push_str(&text[..=at]);
+            out.push_str(&text[at + 2..]);
         }
+        Some(_) => out.push_str(text),
         None => push_scientific(out, text),
     }
 }
