@@ -28,6 +28,13 @@ pub struct RowLayout {
     pub sinkage: bool,
 }
 
+/// The write buffer of an [`AtomicFile`]: 256 KiB, against `BufWriter`'s default 8 KiB,
+/// cut the straight line's 4 MB time series from 517 `write` calls to 16, the command's
+/// system time from 7 to 10 ms to about 4 ms, and the `fsync` that follows from 17 to 22 ms
+/// to 10 to 18 ms (docs/performance.md, "Writing the time series"; 64 KiB measured about
+/// the same).
+const WRITE_BUFFER: usize = 1 << 18;
+
 /// A file written under a temporary name beside its target (`.NAME.XXXXXX.tmp`, by
 /// `tempfile`) and renamed into place by [`AtomicFile::commit`]; dropped before that (an
 /// error, an interruption), it removes its temporary file.
@@ -44,7 +51,7 @@ impl AtomicFile {
     /// [`ScenarioError::Io`] if it cannot be created.
     pub fn create(target: &Path) -> Result<Self, ScenarioError> {
         let file = temporary_beside(target).map_err(|e| io_error(target, e))?;
-        Ok(Self { target: target.to_path_buf(), writer: BufWriter::new(file) })
+        Ok(Self { target: target.to_path_buf(), writer: BufWriter::with_capacity(WRITE_BUFFER, file) })
     }
 
     /// The buffered writer.
