@@ -8,6 +8,7 @@ mod controller;
 mod fuzz_corpus;
 mod invalid_values;
 mod monte_carlo;
+mod number_format;
 mod random_scenarios;
 mod scenario_files;
 mod self_contained_docs;
