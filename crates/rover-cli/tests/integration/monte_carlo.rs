@@ -285,3 +285,42 @@ fn a_grid_of_axes_runs_shards_and_merges_like_a_study() {
     assert_same_files(&result, &merged);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn ctrl_c_keeps_the_finished_runs_and_resume_completes_the_same_study() {
+    // A study long enough to interrupt: 60 samples of the serpentine (about 40 ms each).
+    let dir = temp_dir("ctrl-c");
+    let file = study_file(&dir, "study", 60, &[]);
+    let file = file.to_str().unwrap();
+    let out = dir.join("out");
+    let result = out.join("study").join("slip");
+    let child = Command::new(env!("CARGO_BIN_EXE_rover"))
+        .args(["run", file, "--friction", "slip", "--out", out.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until some runs are in the journal, then interrupt as a terminal would.
+    let journal = result.join(".samples.journal");
+    let rows = || std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count().saturating_sub(1));
+    let started = std::time::Instant::now();
+    while rows() < 3 && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if output.status.code() == Some(0) {
+        // The machine finished the study before the signal arrived: nothing to check.
+        std::fs::remove_dir_all(&dir).unwrap();
+        return;
+    }
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("finished runs kept in the journal") && stderr.contains("--resume"), "{stderr}");
+    assert!(!result.join("samples.csv").exists() && !result.join("aggregate.json").exists(), "no result yet");
+    ok(&rover(&["run", file, "--friction", "slip", "--out", out.to_str().unwrap(), "--quiet", "--resume"], &[]));
+    let whole = dir.join("whole");
+    ok(&rover(&["run", file, "--friction", "slip", "--out", whole.to_str().unwrap(), "--quiet"], &[]));
+    assert_same_files(&whole.join("study").join("slip"), &result);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
