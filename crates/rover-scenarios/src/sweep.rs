@@ -13,24 +13,76 @@ use crate::output::{AtomicFile, io_error, push_number, write_summary};
 use crate::run::{Discard, RunSummary, run_prepared};
 use crate::{FrictionKind, ScenarioError};
 
-/// Columns of `sweep.csv`.
-pub const SWEEP_COLUMNS: [&str; 12] = [
-    "slope_deg",
-    "completed",
-    "time_s",
-    "waypoints_reached",
-    "waypoints_total",
-    "max_cross_track_m",
-    "max_sideslip_deg",
-    "mean_slip_turning",
-    "mean_slip_straight",
-    "supply_energy_j",
-    "load_unconverged_steps",
-    "failure",
+/// One column of the sweep table: its name and how a row (slope, summary) gives its value, the
+/// one description of the table ([`write_table`]).
+struct SweepColumn {
+    name: &'static str,
+    value: Value,
+}
+
+/// A column's type, with the value of a row.
+enum Value {
+    /// A number (`DOUBLE`).
+    Number(fn(f64, &RunSummary) -> f64),
+    /// A count (`INT64`).
+    Count(fn(&RunSummary) -> u64),
+    /// A flag (`BOOLEAN`).
+    Flag(fn(&RunSummary) -> bool),
+    /// Text (UTF-8), quoted in the CSV file.
+    Text(fn(&RunSummary) -> &str),
+}
+
+/// The columns of every sweep, in order.
+const COLUMNS: [SweepColumn; 12] = [
+    SweepColumn { name: "slope_deg", value: Value::Number(|slope, _| slope) },
+    SweepColumn { name: "completed", value: Value::Flag(|s| s.completed) },
+    SweepColumn { name: "time_s", value: Value::Number(|_, s| s.sim_time_s) },
+    SweepColumn { name: "waypoints_reached", value: Value::Count(|s| s.waypoints_reached as u64) },
+    SweepColumn { name: "waypoints_total", value: Value::Count(|s| s.waypoints_total as u64) },
+    SweepColumn { name: "max_cross_track_m", value: Value::Number(|_, s| s.max_cross_track_m) },
+    SweepColumn { name: "max_sideslip_deg", value: Value::Number(|_, s| s.max_sideslip_deg) },
+    SweepColumn { name: "mean_slip_turning", value: Value::Number(|_, s| s.mean_slip_turning) },
+    SweepColumn { name: "mean_slip_straight", value: Value::Number(|_, s| s.mean_slip_straight) },
+    SweepColumn { name: "supply_energy_j", value: Value::Number(|_, s| s.supply_energy_j) },
+    SweepColumn { name: "load_unconverged_steps", value: Value::Count(|s| s.load_unconverged_steps) },
+    SweepColumn { name: "failure", value: Value::Text(|s| s.failure.as_deref().unwrap_or("")) },
 ];
 
+/// The columns a sweep of the soil model adds, before `failure` (a table has them only when
+/// every run has its soil block, so the fallbacks are never read).
+const SOIL_COLUMNS: [SweepColumn; 2] = [
+    SweepColumn {
+        name: "max_sinkage_m",
+        value: Value::Number(|_, s| s.soil.as_ref().map_or(f64::NAN, |x| x.max_sinkage_m)),
+    },
+    SweepColumn { name: "immobilised", value: Value::Flag(|s| s.soil.as_ref().is_some_and(|x| x.immobilised)) },
+];
+
+/// Columns of `sweep.csv`.
+pub const SWEEP_COLUMNS: [&str; 12] = names(&COLUMNS);
+
 /// Columns a sweep of the soil model adds, before `failure`.
-pub const SOIL_SWEEP_COLUMNS: [&str; 2] = ["max_sinkage_m", "immobilised"];
+pub const SOIL_SWEEP_COLUMNS: [&str; 2] = names(&SOIL_COLUMNS);
+
+/// The names of `columns`, in order (for the public constants above).
+const fn names<const N: usize>(columns: &[SweepColumn; N]) -> [&'static str; N] {
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = columns[i].name;
+        i += 1;
+    }
+    out
+}
+
+/// The columns of the table of `rows`: those of [`COLUMNS`], with [`SOIL_COLUMNS`] before
+/// `failure` if every run is one of the soil model.
+fn table_columns(rows: &[(f64, RunSummary)]) -> Vec<&'static SweepColumn> {
+    let soil = !rows.is_empty() && rows.iter().all(|(_, s)| s.soil.is_some());
+    let (before, failure) = COLUMNS.split_at(COLUMNS.len() - 1);
+    let soil_columns = if soil { &SOIL_COLUMNS[..] } else { &[] };
+    before.iter().chain(soil_columns).chain(failure).collect()
+}
 
 /// The slope angles of a sweep (deg), validated.
 ///
@@ -145,35 +197,30 @@ pub fn run_sweep_with(
 /// # Errors
 /// [`ScenarioError::Io`].
 pub fn write_table(path: &Path, rows: &[(f64, RunSummary)]) -> Result<(), ScenarioError> {
-    // A sweep of the soil model: every run has its soil block.
-    let soil = !rows.is_empty() && rows.iter().all(|(_, s)| s.soil.is_some());
-    let (last, before) = SWEEP_COLUMNS.split_last().unwrap_or((&"failure", &[]));
-    let mut header: Vec<&str> = before.to_vec();
-    if soil {
-        header.extend(SOIL_SWEEP_COLUMNS);
-    }
-    header.push(last);
+    let columns = table_columns(rows);
+    let header: Vec<&str> = columns.iter().map(|c| c.name).collect();
     let mut text = header.join(",");
     text.push('\n');
     for (slope, s) in rows {
-        push_number(&mut text, *slope);
-        let _ = write!(text, ",{},", s.completed);
-        for value in [s.sim_time_s, s.waypoints_reached as f64, s.waypoints_total as f64, s.max_cross_track_m] {
-            push_number(&mut text, value);
-            text.push(',');
+        for (index, column) in columns.iter().enumerate() {
+            if index > 0 {
+                text.push(',');
+            }
+            match column.value {
+                Value::Number(value) => push_number(&mut text, value(*slope, s)),
+                Value::Count(value) => {
+                    let _ = write!(text, "{}", value(s));
+                }
+                Value::Flag(value) => {
+                    let _ = write!(text, "{}", value(s));
+                }
+                // Quoted CSV fields.
+                Value::Text(value) => {
+                    let _ = write!(text, "\"{}\"", value(s).replace('"', "\"\""));
+                }
+            }
         }
-        for value in [s.max_sideslip_deg, s.mean_slip_turning, s.mean_slip_straight, s.supply_energy_j] {
-            push_number(&mut text, value);
-            text.push(',');
-        }
-        let _ = write!(text, "{},", s.load_unconverged_steps);
-        if let Some(soil) = s.soil.as_ref().filter(|_| soil) {
-            push_number(&mut text, soil.max_sinkage_m);
-            let _ = write!(text, ",{},", soil.immobilised);
-        }
-        // Failure reasons are quoted CSV fields.
-        let failure = s.failure.as_deref().unwrap_or("").replace('"', "\"\"");
-        let _ = writeln!(text, "\"{failure}\"");
+        text.push('\n');
     }
     let mut file = AtomicFile::create(path)?;
     file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
