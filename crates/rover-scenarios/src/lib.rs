@@ -4,7 +4,8 @@
 //! inputs and simulation settings. [`builtin`] gives the paper's test cases; any
 //! scenario prints as TOML ([`to_toml`]) and reads back ([`from_toml`]) unchanged.
 //! [`run`] executes one with either friction model; [`run_to_dir`] also writes
-//! `timeseries.csv` and `summary.json`.
+//! `timeseries.csv` and `summary.json`. [`columnar`] writes the time series and tables as
+//! Parquet files.
 //!
 //! ```
 //! use rover_scenarios::{builtin, from_toml, run, to_toml, Discard, FrictionKind};
@@ -19,6 +20,7 @@
 pub mod annotate;
 mod build;
 mod builtin;
+pub mod columnar;
 mod config;
 mod controller;
 mod error;

@@ -64,6 +64,21 @@ impl AtomicFile {
     }
 }
 
+/// Writes go to the temporary file, through its buffer.
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.writer.write(buf)
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
+        self.writer.write_all(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.writer.flush()
+    }
+}
+
 /// A new temporary file in `target`'s directory, named after it (`.NAME.XXXXXX.tmp`), so that
 /// the rename into place stays on one file system.
 ///
@@ -161,7 +176,7 @@ impl RunObserver for TimeseriesWriter {
 /// Calls `f` with each value of `s`'s row of `timeseries.csv` and its column's index, in the
 /// order of [`timeseries_header`]: the one definition of a row, for the file and for
 /// [`TimeseriesColumns`].
-fn for_each_value(s: &Snapshot, sinkage: bool, mut f: impl FnMut(usize, f64)) {
+pub(crate) fn for_each_value(s: &Snapshot, sinkage: bool, mut f: impl FnMut(usize, f64)) {
     let body = std::iter::once(s.t).chain(s.eta.iter().copied()).chain(s.nu.iter().copied());
     let wheels = s.wheels.iter().flat_map(|w| {
         let c = &w.contact;

@@ -7,6 +7,7 @@ mod common;
 mod controller;
 mod fuzz_corpus;
 mod invalid_values;
+mod parquet;
 mod random_scenarios;
 mod scenario_files;
 mod self_contained_docs;
