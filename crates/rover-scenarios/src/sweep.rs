@@ -8,13 +8,15 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::build::invalid;
+use crate::columnar::{self, Column, ColumnData};
 use crate::config::{Scenario, SweepConfig, TerrainConfig};
 use crate::output::{AtomicFile, io_error, push_number, write_summary};
 use crate::run::{Discard, RunSummary, run_prepared};
 use crate::{FrictionKind, ScenarioError};
 
 /// One column of the sweep table: its name and how a row (slope, summary) gives its value, the
-/// one description of the table ([`write_table`]).
+/// one description of the table for `sweep.csv` ([`write_table`]) and `sweep.parquet`
+/// ([`write_table_parquet`]).
 struct SweepColumn {
     name: &'static str,
     value: Value,
@@ -225,4 +227,33 @@ pub fn write_table(path: &Path, rows: &[(f64, RunSummary)]) -> Result<(), Scenar
     let mut file = AtomicFile::create(path)?;
     file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
     file.commit()
+}
+
+/// Writes the sweep table as Parquet (`sweep.parquet`), atomically, with the columns of
+/// `sweep.csv` ([`write_table`]) typed: numbers `DOUBLE`, counts `INT64`, `completed` and
+/// `immobilised` `BOOLEAN`, `failure` UTF-8 text (empty if the run completed); `metadata` is
+/// the file's key-value metadata (see [`columnar::write_table`]).
+///
+/// # Errors
+/// [`ScenarioError::Io`].
+pub fn write_table_parquet(
+    path: &Path,
+    rows: &[(f64, RunSummary)],
+    metadata: &[(String, String)],
+) -> Result<(), ScenarioError> {
+    let columns: Vec<Column> = table_columns(rows)
+        .into_iter()
+        .map(|column| {
+            let data = match column.value {
+                Value::Number(value) => ColumnData::F64(rows.iter().map(|(slope, s)| value(*slope, s)).collect()),
+                Value::Count(value) => {
+                    ColumnData::I64(rows.iter().map(|(_, s)| i64::try_from(value(s)).unwrap_or(i64::MAX)).collect())
+                }
+                Value::Flag(value) => ColumnData::Bool(rows.iter().map(|(_, s)| value(s)).collect()),
+                Value::Text(value) => ColumnData::Text(rows.iter().map(|(_, s)| value(s).to_string()).collect()),
+            };
+            Column { name: column.name.to_string(), data }
+        })
+        .collect();
+    columnar::write_table(path, &columns, metadata)
 }

@@ -1,7 +1,7 @@
 //! The Parquet files (`columnar`): the time series against the in-memory columns and the CSV
 //! header, bit for bit, read back with the `parquet` crate's own reader; tables of every
 //! column type; the same bytes for the same input; atomic writes that leave nothing behind on
-//! failure.
+//! failure; the sweep table with the columns of `sweep.csv`.
 
 use std::path::{Path, PathBuf};
 
@@ -13,7 +13,7 @@ use rover_scenarios::columnar::{
     SCENARIO_TOML_KEY, read_table,
 };
 use rover_scenarios::output::{RowLayout, TimeseriesColumns};
-use rover_scenarios::{FrictionKind, RunObserver, ScenarioError, builtin, run, run_to_dir, to_toml};
+use rover_scenarios::{FrictionKind, RunObserver, RunSummary, ScenarioError, builtin, run, run_to_dir, sweep, to_toml};
 use rover_sim::{Snapshot, WheelSnapshot};
 
 /// A fresh, empty folder of this test's own.
@@ -291,5 +291,62 @@ fn a_writer_dropped_before_finish_leaves_nothing() {
     ParquetTimeseriesWriter::create(&dir.join("t.parquet"), &[]).unwrap().finish().unwrap();
     assert_eq!(read_table(&dir.join("t.parquet")).unwrap(), (vec![], vec![]));
     std::fs::remove_file(dir.join("t.parquet")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Summaries of three runs, one of them of the soil model, one that failed with a quoted reason.
+fn summaries() -> Vec<(f64, RunSummary)> {
+    let base = r#""scenario":"s","friction":"slip","tyre":"t","integrator":"i","sim_time_s":12.25,"steps":3,
+        "integrator_steps":4,"rejected_steps":0,"rhs_evals":9,"waypoints_reached":3,"waypoints_total":7,
+        "max_sideslip_deg":1.5e-7,"max_cross_track_m":0.1,"mean_slip_turning":0.3333333333333333,
+        "mean_slip_straight":0.25,"supply_energy_j":1234.5,"lift_off_steps":0,"load_unconverged_steps":17,
+        "final":{"x":1,"y":2,"psi":0,"u":0,"v":0}"#;
+    let soil = r#""soil":{"max_sinkage_m":0.0125,"max_sinkage_wheel":2,"max_sinkage_t_s":3.0,"immobilised":true,
+        "immobilised_at_s":4.0,"immobilised_cause":"embedded"}"#;
+    let parse = |extra: &str| serde_json::from_str::<RunSummary>(&format!("{{{base},{extra}}}")).unwrap();
+    vec![
+        (-5.0, parse(r#""completed":true,"failure":null"#)),
+        (0.0, parse(r#""completed":false,"failure":"stopped \"here\", then""#)),
+        (12.5, parse(&format!(r#""completed":false,"failure":"immobilised",{soil}"#))),
+    ]
+}
+
+#[test]
+fn the_sweep_table_has_the_columns_of_sweep_csv_typed() {
+    let dir = scratch("sweep");
+    let rows = summaries();
+    let mut soil_rows = rows.clone();
+    for (_, s) in &mut soil_rows {
+        s.soil = rows[2].1.soil.clone();
+    }
+    for (rows, soil) in [(rows, false), (soil_rows, true)] {
+        sweep::write_table(&dir.join("sweep.csv"), &rows).unwrap();
+        sweep::write_table_parquet(&dir.join("sweep.parquet"), &rows, &metadata("name = \"s\"")).unwrap();
+        let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+        let (table, pairs) = read_table(&dir.join("sweep.parquet")).unwrap();
+        assert_eq!(pairs, metadata("name = \"s\""));
+        let names: Vec<&str> = table.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names.join(","), csv.lines().next().unwrap());
+        assert_eq!(names.len(), if soil { 14 } else { 12 });
+        let column = |name: &str| &table.iter().find(|c| c.name == name).unwrap().data;
+        assert_eq!(column("slope_deg"), &ColumnData::F64(vec![-5.0, 0.0, 12.5]));
+        assert_eq!(column("completed"), &ColumnData::Bool(vec![true, false, false]));
+        assert_eq!(column("waypoints_reached"), &ColumnData::I64(vec![3, 3, 3]));
+        assert_eq!(column("load_unconverged_steps"), &ColumnData::I64(vec![17, 17, 17]));
+        let failures = ["", "stopped \"here\", then", "immobilised"].map(String::from).to_vec();
+        assert_eq!(column("failure"), &ColumnData::Text(failures));
+        // Every number as the CSV file prints it.
+        for (i, line) in csv.lines().skip(1).enumerate() {
+            for (cell, c) in line.split(',').zip(&table) {
+                if let ColumnData::F64(values) = &c.data {
+                    assert_eq!(cell.parse::<f64>().unwrap().to_bits(), values[i].to_bits(), "{}", c.name);
+                }
+            }
+        }
+        if soil {
+            assert_eq!(column("max_sinkage_m"), &ColumnData::F64(vec![0.0125; 3]));
+            assert_eq!(column("immobilised"), &ColumnData::Bool(vec![true; 3]));
+        }
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
