@@ -9,6 +9,7 @@ mod fuzz_corpus;
 mod invalid_values;
 mod monte_carlo;
 mod number_format;
+mod parquet;
 mod random_scenarios;
 mod scenario_files;
 mod self_contained_docs;
