@@ -14,7 +14,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use rover_scenarios::registry::Registry;
 use rover_scenarios::{
-    BUILTIN_NAMES, FrictionKind, RunOutcome, RunSummary, Scenario, ScenarioError, load, locate, results_name,
+    BUILTIN_NAMES, Format, FrictionKind, RunOutcome, RunSummary, Scenario, ScenarioError, load, locate, results_name,
     to_commented_toml, validate,
 };
 
@@ -88,9 +88,13 @@ enum Command {
         #[arg(long, value_name = "N", conflicts_with = "shard")]
         shards: Option<usize>,
         /// Monte Carlo studies: also write each run's time series,
-        /// DIR/NAME/FRICTION/timeseries/sample_NNNNNN.csv.
+        /// DIR/NAME/FRICTION/timeseries/sample_NNNNNN.csv (.parquet).
         #[arg(long)]
         timeseries: bool,
+        /// csv, or parquet: time series as timeseries.parquet instead of timeseries.csv, and
+        /// the tables (sweep.csv, samples.csv) also as .parquet beside them.
+        #[arg(long, default_value = "csv", value_parser = format_choice)]
+        format: Format,
     },
     /// Merge the part files of a sharded Monte Carlo study into OUT: exactly the files the
     /// unsharded run writes (samples.csv, aggregate.json, report.html, figures/). Refuses
@@ -108,6 +112,9 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// csv, or parquet: the table also as .parquet beside its CSV file.
+        #[arg(long, default_value = "csv", value_parser = format_choice)]
+        format: Format,
     },
     /// Print (CSV), compare or plot the friction curves of the tyre models.
     Tyre(tyre_cmd::TyreArgs),
@@ -156,6 +163,11 @@ impl FrictionChoice {
     fn kinds(&self) -> &[FrictionKind] {
         &self.kinds
     }
+}
+
+/// Parses `--format`.
+fn format_choice(name: &str) -> Result<Format, String> {
+    Format::from_name(name).ok_or_else(|| "give csv or parquet".to_string())
 }
 
 /// Parses `--friction` (the registry is installed before the arguments are parsed).
@@ -371,7 +383,9 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
         Command::Compare { scenario, friction, tyre, out, force, quiet } => {
             Ok(compare(&scenario, &friction, &tyre, &out, force, quiet))
         }
-        Command::Merge { out, parts, force, quiet } => study_cmd::merge_parts(&out, &parts, force, quiet),
+        Command::Merge { out, parts, force, quiet, format } => {
+            study_cmd::merge_parts(&out, &parts, force, quiet, format)
+        }
         Command::List => {
             println!("paper");
             for name in BUILTIN_NAMES {
@@ -386,7 +400,19 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
         Command::Run { scenario, out, quiet, quick, force, resume, .. } if scenario == "paper" => {
             Ok(run_paper(&out, quiet, quick, force, resume))
         }
-        Command::Run { scenario: argument, friction, out, quiet, force, resume, shard, shards, timeseries, .. } => {
+        Command::Run {
+            scenario: argument,
+            friction,
+            out,
+            quiet,
+            force,
+            resume,
+            shard,
+            shards,
+            timeseries,
+            format,
+            ..
+        } => {
             let scenario = load_scenario(&argument, true)?;
             let name = results_name(&argument, &scenario);
             if rover_scenarios::is_study(&scenario) {
@@ -402,6 +428,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                     shard: shard.as_deref(),
                     shards,
                     timeseries,
+                    format,
                 };
                 return study_cmd::run(&scenario, &request);
             }
@@ -431,7 +458,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
             let mut all_completed = true;
             for &kind in friction.kinds() {
                 let dir = out.join(&name).join(kind.name());
-                let outcome = match run_one(&scenario, kind, &dir, resume, quiet) {
+                let outcome = match run_one(&scenario, kind, &dir, resume, quiet, format) {
                     Err(error) if error.is_interrupted() => {
                         let resume_command = format!(
                             "rover run {argument} --friction {} --out {} --resume",
@@ -463,6 +490,7 @@ fn run_one(
     dir: &std::path::Path,
     resume: bool,
     quiet: bool,
+    format: Format,
 ) -> Result<RunOutcome, ScenarioError> {
     let points = match &scenario.sweep {
         Some(sweep) => rover_scenarios::sweep::slopes(sweep)?.len() as u64,
@@ -471,7 +499,7 @@ fn run_one(
     let bar = progress_bar(quiet || points == 0, points);
     // Wall time is printed, never written: result files must not differ between runs.
     let started = std::time::Instant::now();
-    let outcome = rover_scenarios::run_to_dir_with(scenario, kind, dir, resume, &|slope| {
+    let outcome = rover_scenarios::run_to_dir_as(scenario, kind, dir, resume, format, &|slope| {
         rover_report::Progress::advance(&bar, &format!("{} / {kind} / {slope} deg", scenario.name));
     });
     let wall_s = started.elapsed().as_secs_f64();
@@ -479,6 +507,15 @@ fn run_one(
         b.finish_and_clear();
     }
     let outcome = outcome?;
+    if let (RunOutcome::Sweep(rows), Format::Parquet) = (&outcome, format) {
+        let toml = rover_scenarios::to_toml(scenario)?;
+        let hash = rover_scenarios::monte_carlo::scenario_hash(&toml, kind);
+        let metadata = [
+            (rover_scenarios::columnar::SCENARIO_TOML_KEY.to_string(), toml),
+            (rover_scenarios::columnar::SCENARIO_HASH_KEY.to_string(), hash),
+        ];
+        rover_scenarios::sweep::write_table_parquet(&dir.join("sweep.parquet"), rows, &metadata)?;
+    }
     if !quiet {
         match &outcome {
             RunOutcome::Sweep(rows) => {

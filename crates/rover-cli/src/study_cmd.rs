@@ -9,7 +9,7 @@ use rover_scenarios::monte_carlo::files::{
     StudyOptions, StudyOutcome, journal_path, journal_rows, merge, run_study, write_results,
 };
 use rover_scenarios::monte_carlo::shard::Shard;
-use rover_scenarios::{FrictionKind, Scenario, ScenarioError, locate};
+use rover_scenarios::{Format, FrictionKind, Scenario, ScenarioError, locate};
 
 use crate::progress_bar_with;
 
@@ -26,6 +26,7 @@ pub(crate) struct StudyRequest<'a> {
     pub shard: Option<&'a str>,
     pub shards: Option<usize>,
     pub timeseries: bool,
+    pub format: Format,
 }
 
 /// Runs the study (or this process's shard of it) with every requested friction model.
@@ -69,7 +70,13 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
         let bar = progress_bar_with(request.quiet, runs as u64, "{bar:40} {pos}/{len} {per_sec} eta {eta} {msg}");
         let started = std::time::Instant::now();
         let done = |_sample: usize| rover_report::Progress::advance(&bar, "");
-        let options = StudyOptions { shard, resume: request.resume, timeseries: request.timeseries, done: &done };
+        let options = StudyOptions {
+            shard,
+            resume: request.resume,
+            timeseries: request.timeseries,
+            format: request.format,
+            done: &done,
+        };
         let outcome = run_study(study, &dir, &options);
         if let Some(b) = &bar.0 {
             b.finish_and_clear();
@@ -124,7 +131,13 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
 }
 
 /// `rover merge OUT PART...`.
-pub(crate) fn merge_parts(out: &Path, parts: &[PathBuf], force: bool, quiet: bool) -> Result<ExitCode, ScenarioError> {
+pub(crate) fn merge_parts(
+    out: &Path,
+    parts: &[PathBuf],
+    force: bool,
+    quiet: bool,
+    format: Format,
+) -> Result<ExitCode, ScenarioError> {
     let (study, rows) = merge(parts)?;
     for name in [study.table_name(), "aggregate.json", "report.html"] {
         let path = out.join(name);
@@ -133,7 +146,7 @@ pub(crate) fn merge_parts(out: &Path, parts: &[PathBuf], force: bool, quiet: boo
         }
     }
     rover_scenarios::ensure_output_dir(out)?;
-    let aggregate = write_results(out, &study, &rows)?;
+    let aggregate = write_results(out, &study, &rows, format)?;
     rover_report::monte_carlo::write_study_page(out, &study, &rows, &aggregate).map_err(report_error)?;
     if !quiet {
         print_study(&aggregate, out, &format!("merged from {} parts", parts.len()));

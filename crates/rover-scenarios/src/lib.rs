@@ -35,6 +35,7 @@ pub mod output;
 mod parse;
 pub mod registry;
 mod run;
+pub mod series_file;
 mod soil_config;
 pub mod sweep;
 mod sweep_config;
@@ -59,6 +60,7 @@ pub use parse::{value_at, value_at_mut};
 pub use run::{
     Discard, FinalState, MOVING_SPEED, RunObserver, RunSummary, TURNING_YAW_RATE, run, run_prepared, true_nav_state,
 };
+pub use series_file::Format;
 pub use tyre_config::TyreConfig;
 pub use tyres::{tyre_config_from_label, tyre_spec, tyre_spec_from_label};
 
@@ -211,6 +213,23 @@ pub fn run_to_dir_with(
     resume: bool,
     done: &(dyn Fn(f64) + Sync),
 ) -> Result<RunOutcome, ScenarioError> {
+    run_to_dir_as(scenario, kind, dir, resume, Format::Csv, done)
+}
+
+/// As [`run_to_dir_with`], writing the time series in `format` (`timeseries.parquet` for
+/// [`Format::Parquet`]; a sweep's table is CSV either way, see
+/// [`sweep::write_table_parquet`]).
+///
+/// # Errors
+/// As [`run_to_dir`].
+pub fn run_to_dir_as(
+    scenario: &Scenario,
+    kind: FrictionKind,
+    dir: &Path,
+    resume: bool,
+    format: Format,
+    done: &(dyn Fn(f64) + Sync),
+) -> Result<RunOutcome, ScenarioError> {
     if is_study(scenario) {
         return Err(ScenarioError::Invalid {
             path: if scenario.monte_carlo.is_some() { "monte_carlo" } else { "sweep.axis" }.into(),
@@ -224,11 +243,12 @@ pub fn run_to_dir_with(
     if resume && let Some(summary) = output::finished_run(&dir.join("summary.json")) {
         return Ok(RunOutcome::Kept(Box::new(summary)));
     }
-    run_single_to_dir(scenario, kind, dir).map(|s| RunOutcome::Single(Box::new(s)))
+    run_prepared_to_dir_as(scenario, kind, prepare(scenario, kind)?, dir, format, &mut Discard)
+        .map(|s| RunOutcome::Single(Box::new(s)))
 }
 
 /// Feeds a run to two observers.
-struct Tee<'a>(output::TimeseriesWriter, &'a mut dyn RunObserver);
+struct Tee<'a>(series_file::SeriesFile, &'a mut dyn RunObserver);
 
 impl RunObserver for Tee<'_> {
     fn start(&mut self, layout: &output::RowLayout) -> Result<(), ScenarioError> {
@@ -264,10 +284,6 @@ impl RunOutcome {
     }
 }
 
-fn run_single_to_dir(scenario: &Scenario, kind: FrictionKind, dir: &Path) -> Result<RunSummary, ScenarioError> {
-    run_observed_to_dir(scenario, kind, dir, &mut Discard)
-}
-
 /// As [`run_to_dir`] for a scenario without a sweep, also feeding every control instant to
 /// `observer` (for example to keep series in memory for figures).
 ///
@@ -295,8 +311,23 @@ pub fn run_prepared_to_dir(
     dir: &Path,
     observer: &mut dyn RunObserver,
 ) -> Result<RunSummary, ScenarioError> {
+    run_prepared_to_dir_as(scenario, kind, prepared, dir, Format::Csv, observer)
+}
+
+/// As [`run_prepared_to_dir`], with the time series in `format`.
+///
+/// # Errors
+/// As [`run_prepared_to_dir`].
+pub fn run_prepared_to_dir_as(
+    scenario: &Scenario,
+    kind: FrictionKind,
+    prepared: Prepared,
+    dir: &Path,
+    format: Format,
+    observer: &mut dyn RunObserver,
+) -> Result<RunSummary, ScenarioError> {
     fs::create_dir_all(dir).map_err(|e| output::io_error(dir, e))?;
-    let writer = output::TimeseriesWriter::create(&dir.join("timeseries.csv"))?;
+    let writer = series_file::SeriesFile::create(&dir.join(format.timeseries_name()), format, scenario, kind)?;
     let mut both = Tee(writer, observer);
     let summary = run::run_prepared(scenario, kind, prepared, &mut both)?;
     let Tee(writer, _) = both;

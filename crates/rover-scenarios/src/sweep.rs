@@ -17,8 +17,8 @@ use crate::{FrictionKind, ScenarioError};
 /// One column of the sweep table: its name and how a row (slope, summary) gives its value, the
 /// one description of the table for `sweep.csv` ([`write_table`]) and `sweep.parquet`
 /// ([`write_table_parquet`]).
-struct SweepColumn {
-    name: &'static str,
+pub(crate) struct SweepColumn {
+    pub(crate) name: &'static str,
     value: Value,
 }
 
@@ -81,9 +81,44 @@ const fn names<const N: usize>(columns: &[SweepColumn; N]) -> [&'static str; N] 
 /// `failure` if every run is one of the soil model.
 fn table_columns(rows: &[(f64, RunSummary)]) -> Vec<&'static SweepColumn> {
     let soil = !rows.is_empty() && rows.iter().all(|(_, s)| s.soil.is_some());
-    let (before, failure) = COLUMNS.split_at(COLUMNS.len() - 1);
+    std::iter::once(&COLUMNS[0]).chain(summary_columns(soil)).collect()
+}
+
+/// The columns of a run's summary in a table of runs (all of [`COLUMNS`] but the slope), with
+/// [`SOIL_COLUMNS`] before `failure` if `soil`: also the columns of a study's `samples.csv`.
+pub(crate) fn summary_columns(soil: bool) -> Vec<&'static SweepColumn> {
+    let (before, failure) = COLUMNS[1..].split_at(COLUMNS.len() - 2);
     let soil_columns = if soil { &SOIL_COLUMNS[..] } else { &[] };
     before.iter().chain(soil_columns).chain(failure).collect()
+}
+
+/// Appends `column`'s CSV field for a run (at `slope`, where the column is the slope).
+pub(crate) fn push_field(text: &mut String, column: &SweepColumn, slope: f64, s: &RunSummary) {
+    match column.value {
+        Value::Number(value) => push_number(text, value(slope, s)),
+        Value::Count(value) => {
+            let _ = write!(text, "{}", value(s));
+        }
+        Value::Flag(value) => {
+            let _ = write!(text, "{}", value(s));
+        }
+        // Quoted CSV fields.
+        Value::Text(value) => {
+            let _ = write!(text, "\"{}\"", value(s).replace('"', "\"\""));
+        }
+    }
+}
+
+/// `column` of the runs `rows` (slope, summary), typed for Parquet.
+pub(crate) fn column_data<'a>(column: &SweepColumn, rows: impl Iterator<Item = (f64, &'a RunSummary)>) -> ColumnData {
+    match column.value {
+        Value::Number(value) => ColumnData::F64(rows.map(|(slope, s)| value(slope, s)).collect()),
+        Value::Count(value) => {
+            ColumnData::I64(rows.map(|(_, s)| i64::try_from(value(s)).unwrap_or(i64::MAX)).collect())
+        }
+        Value::Flag(value) => ColumnData::Bool(rows.map(|(_, s)| value(s)).collect()),
+        Value::Text(value) => ColumnData::Text(rows.map(|(_, s)| value(s).to_string()).collect()),
+    }
 }
 
 /// The slope angles of a sweep (deg), validated.
@@ -222,19 +257,7 @@ pub fn write_table(path: &Path, rows: &[(f64, RunSummary)]) -> Result<(), Scenar
             if index > 0 {
                 text.push(',');
             }
-            match column.value {
-                Value::Number(value) => push_number(&mut text, value(*slope, s)),
-                Value::Count(value) => {
-                    let _ = write!(text, "{}", value(s));
-                }
-                Value::Flag(value) => {
-                    let _ = write!(text, "{}", value(s));
-                }
-                // Quoted CSV fields.
-                Value::Text(value) => {
-                    let _ = write!(text, "\"{}\"", value(s).replace('"', "\"\""));
-                }
-            }
+            push_field(&mut text, column, *slope, s);
         }
         text.push('\n');
     }
@@ -257,16 +280,9 @@ pub fn write_table_parquet(
 ) -> Result<(), ScenarioError> {
     let columns: Vec<Column> = table_columns(rows)
         .into_iter()
-        .map(|column| {
-            let data = match column.value {
-                Value::Number(value) => ColumnData::F64(rows.iter().map(|(slope, s)| value(*slope, s)).collect()),
-                Value::Count(value) => {
-                    ColumnData::I64(rows.iter().map(|(_, s)| i64::try_from(value(s)).unwrap_or(i64::MAX)).collect())
-                }
-                Value::Flag(value) => ColumnData::Bool(rows.iter().map(|(_, s)| value(s)).collect()),
-                Value::Text(value) => ColumnData::Text(rows.iter().map(|(_, s)| value(s).to_string()).collect()),
-            };
-            Column { name: column.name.to_string(), data }
+        .map(|column| Column {
+            name: column.name.to_string(),
+            data: column_data(column, rows.iter().map(|(slope, s)| (*slope, s))),
         })
         .collect();
     columnar::write_table(path, &columns, metadata)

@@ -3,6 +3,7 @@
 
 mod cli;
 mod monte_carlo;
+mod parquet_output;
 mod soil;
 mod soil_input;
 mod soil_scenarios;

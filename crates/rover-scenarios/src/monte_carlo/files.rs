@@ -17,27 +17,15 @@ use serde::{Deserialize, Serialize};
 use super::aggregate::{Aggregate, aggregate};
 use super::shard::Shard;
 use super::{SampleRow, Study, matrix_name};
-use crate::output::{AtomicFile, TimeseriesWriter, io_error, push_number};
+use crate::columnar::{self, Column, ColumnData, SCENARIO_HASH_KEY, SCENARIO_TOML_KEY};
+use crate::output::{AtomicFile, io_error, push_number};
 use crate::run::Discard;
+use crate::series_file::{Format, SeriesFile};
+use crate::sweep::{SweepColumn, column_data, push_field, summary_columns};
 use crate::{FrictionKind, ScenarioError};
 
 /// The `format` of part files.
 pub const PART_FORMAT: &str = "rover-monte-carlo-part/1";
-
-/// The summary columns of `samples.csv`, after the sample index and the varied fields.
-pub const SUMMARY_COLUMNS: [&str; 11] = [
-    "completed",
-    "time_s",
-    "waypoints_reached",
-    "waypoints_total",
-    "max_cross_track_m",
-    "max_sideslip_deg",
-    "mean_slip_turning",
-    "mean_slip_straight",
-    "supply_energy_j",
-    "load_unconverged_steps",
-    "failure",
-];
 
 /// A shard's results (`parts/part-K-of-N.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,8 +54,10 @@ pub struct StudyOptions<'a> {
     pub shard: Option<Shard>,
     /// Keep the rows a journal holds from an interrupted run and run only the rest.
     pub resume: bool,
-    /// Write each run's time series to `timeseries/sample_NNNNNN.csv`.
+    /// Write each run's time series to `timeseries/sample_NNNNNN.csv` (`.parquet`).
     pub timeseries: bool,
+    /// The format of the time series, and whether the table of runs gets a Parquet copy.
+    pub format: Format,
     /// Called with each sample as it finishes.
     pub done: &'a (dyn Fn(usize) + Sync),
 }
@@ -123,8 +113,10 @@ pub fn run_study(study: &Study, dir: &Path, options: &StudyOptions<'_>) -> Resul
         .par_iter()
         .map(|&sample| {
             let row = if options.timeseries {
-                let path = dir.join("timeseries").join(format!("sample_{sample:06}.csv"));
-                let mut writer = TimeseriesWriter::create(&path)?;
+                let extension = if options.format == Format::Parquet { "parquet" } else { "csv" };
+                let path = dir.join("timeseries").join(format!("sample_{sample:06}.{extension}"));
+                let scenario = study.scenario(sample)?;
+                let mut writer = SeriesFile::create(&path, options.format, &scenario, study.kind())?;
                 let row = study.run(sample, &mut writer)?;
                 writer.finish()?;
                 row
@@ -156,7 +148,7 @@ pub fn run_study(study: &Study, dir: &Path, options: &StudyOptions<'_>) -> Resul
             StudyOutcome::Part { path, rows: part.rows }
         }
         None => {
-            let aggregate = write_results(dir, study, &rows)?;
+            let aggregate = write_results(dir, study, &rows, options.format)?;
             StudyOutcome::Complete { rows, aggregate: Box::new(aggregate) }
         }
     };
@@ -182,37 +174,36 @@ pub fn journal_rows(dir: &Path, shard: Option<Shard>) -> usize {
     rows.saturating_sub(1)
 }
 
-/// Writes `samples.csv` and `aggregate.json` of the complete study into `dir`.
+/// Writes `samples.csv` (a grid's `sweep.csv`; with [`Format::Parquet`] also its `.parquet`)
+/// and `aggregate.json` of the complete study into `dir`.
 ///
 /// # Errors
 /// [`ScenarioError::Io`].
-pub fn write_results(dir: &Path, study: &Study, rows: &[SampleRow]) -> Result<Aggregate, ScenarioError> {
+pub fn write_results(
+    dir: &Path,
+    study: &Study,
+    rows: &[SampleRow],
+    format: Format,
+) -> Result<Aggregate, ScenarioError> {
     fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
     let aggregate = aggregate(study, rows);
     let path = dir.join(study.table_name());
     let mut file = AtomicFile::create(&path)?;
     file.writer().write_all(samples_csv(study, rows).as_bytes()).map_err(|e| io_error(&path, e))?;
     file.commit()?;
+    if format == Format::Parquet {
+        write_samples_parquet(&dir.join(study.table_name().replace(".csv", ".parquet")), study, rows)?;
+    }
     write_json(&dir.join("aggregate.json"), &aggregate)?;
     Ok(aggregate)
 }
 
-/// The text of `samples.csv`.
+/// The text of `samples.csv` (a grid's `sweep.csv`): the run's index, its matrix (Sobol
+/// designs), the varied fields' values, then the summary columns of `sweep.csv`.
 #[must_use]
 pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
+    let (header, columns) = table_layout(study, rows);
     let sobol = study.sampling() == Some(super::Sampling::Sobol);
-    let soil = !rows.is_empty() && rows.iter().all(|r| r.summary.soil.is_some());
-    let mut header: Vec<String> = vec![if study.is_grid() { "point" } else { "sample" }.into()];
-    if sobol {
-        header.push("matrix".into());
-    }
-    header.extend(study.labels().iter().map(|l| csv_field(l)));
-    let (last, before) = SUMMARY_COLUMNS.split_last().unwrap_or((&"failure", &[]));
-    header.extend(before.iter().map(ToString::to_string));
-    if soil {
-        header.extend(["max_sinkage_m".to_string(), "immobilised".to_string()]);
-    }
-    header.push((*last).into());
     let mut text = header.join(",");
     text.push('\n');
     for r in rows {
@@ -224,33 +215,69 @@ pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
             push_number(&mut text, value);
             text.push(',');
         }
-        let s = &r.summary;
-        let _ = write!(text, "{},", s.completed);
-        for value in [s.sim_time_s, s.waypoints_reached as f64, s.waypoints_total as f64, s.max_cross_track_m] {
-            push_number(&mut text, value);
-            text.push(',');
+        for (index, column) in columns.iter().enumerate() {
+            if index > 0 {
+                text.push(',');
+            }
+            push_field(&mut text, column, f64::NAN, &r.summary);
         }
-        for value in [s.max_sideslip_deg, s.mean_slip_turning, s.mean_slip_straight, s.supply_energy_j] {
-            push_number(&mut text, value);
-            text.push(',');
-        }
-        let _ = write!(text, "{},", s.load_unconverged_steps);
-        if let Some(soil) = s.soil.as_ref().filter(|_| soil) {
-            push_number(&mut text, soil.max_sinkage_m);
-            let _ = write!(text, ",{},", soil.immobilised);
-        }
-        let _ = writeln!(text, "{}", csv_field(s.failure.as_deref().unwrap_or("")));
+        text.push('\n');
     }
     text
 }
 
-/// A CSV field, quoted when it holds a comma, a quote or nothing.
-fn csv_field(text: &str) -> String {
-    if text.is_empty() || text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
+/// Writes the table of runs as Parquet (`samples.parquet`, a grid's `sweep.parquet`): the
+/// columns of [`samples_csv`], typed (the index `INT64`, the matrix text, the values and
+/// numbers `DOUBLE`, as `sweep.parquet`), with the scenario and its hash as metadata.
+///
+/// # Errors
+/// [`ScenarioError::Io`].
+pub fn write_samples_parquet(path: &Path, study: &Study, rows: &[SampleRow]) -> Result<(), ScenarioError> {
+    let (header, columns) = table_layout(study, rows);
+    let mut out = vec![Column {
+        name: header[0].clone(),
+        data: ColumnData::I64(rows.iter().map(|r| i64::try_from(r.sample).unwrap_or(i64::MAX)).collect()),
+    }];
+    let mut names = header[1..].iter();
+    if study.sampling() == Some(super::Sampling::Sobol) {
+        names.next();
+        out.push(Column {
+            name: "matrix".into(),
+            data: ColumnData::Text(rows.iter().map(|r| matrix_name(&study.role(r.sample))).collect()),
+        });
     }
+    for (j, name) in names.by_ref().take(study.labels().len()).enumerate() {
+        out.push(Column { name: name.clone(), data: ColumnData::F64(rows.iter().map(|r| r.values[j]).collect()) });
+    }
+    for column in columns {
+        out.push(Column {
+            name: column.name.to_string(),
+            data: column_data(column, rows.iter().map(|r| (f64::NAN, &r.summary))),
+        });
+    }
+    let metadata = [
+        (SCENARIO_TOML_KEY.to_string(), study.scenario_toml().to_string()),
+        (SCENARIO_HASH_KEY.to_string(), study.hash().to_string()),
+    ];
+    columnar::write_table(path, &out, &metadata)
+}
+
+/// The header of the table of runs and its summary columns.
+fn table_layout(study: &Study, rows: &[SampleRow]) -> (Vec<String>, Vec<&'static SweepColumn>) {
+    let soil = !rows.is_empty() && rows.iter().all(|r| r.summary.soil.is_some());
+    let columns = summary_columns(soil);
+    let mut header: Vec<String> = vec![if study.is_grid() { "point" } else { "sample" }.into()];
+    if study.sampling() == Some(super::Sampling::Sobol) {
+        header.push("matrix".into());
+    }
+    header.extend(study.labels().iter().map(|l| csv_field(l)));
+    header.extend(columns.iter().map(|c| c.name.to_string()));
+    (header, columns)
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
 }
 
 /// Reads the part files and plans their study again: every part must be of one study (the

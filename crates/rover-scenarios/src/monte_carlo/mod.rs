@@ -578,7 +578,8 @@ pub fn matrix_name(role: &Role) -> String {
 }
 
 /// SHA-256 (hex) of the canonical scenario text and the friction model's name.
-fn scenario_hash(scenario_toml: &str, kind: FrictionKind) -> String {
+#[must_use]
+pub fn scenario_hash(scenario_toml: &str, kind: FrictionKind) -> String {
     let mut hasher = Sha256::new();
     hasher.update(scenario_toml.as_bytes());
     hasher.update(b"\0friction=");
