@@ -391,9 +391,13 @@ fn the_readme_walk_through_works_line_by_line() {
             assert!(String::from_utf8_lossy(&output.stdout).contains(svg), "`rover {command}` names its file");
         }
     }
-    for written in
-        ["out/paper/report.html", "out/serpentine-3d/slip/summary.json", "my.toml", "out/my/slip/summary.json"]
-    {
+    for written in [
+        "out/paper/report.html",
+        "out/serpentine-3d/slip/summary.json",
+        "my.toml",
+        "out/my/slip/summary.json",
+        "out/serpentine-mc/slip/report.html",
+    ] {
         assert!(dir.join(written).is_file(), "{written}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
