@@ -507,15 +507,6 @@ fn run_one(
         b.finish_and_clear();
     }
     let outcome = outcome?;
-    if let (RunOutcome::Sweep(rows), Format::Parquet) = (&outcome, format) {
-        let toml = rover_scenarios::to_toml(scenario)?;
-        let hash = rover_scenarios::monte_carlo::scenario_hash(&toml, kind);
-        let metadata = [
-            (rover_scenarios::columnar::SCENARIO_TOML_KEY.to_string(), toml),
-            (rover_scenarios::columnar::SCENARIO_HASH_KEY.to_string(), hash),
-        ];
-        rover_scenarios::sweep::write_table_parquet(&dir.join("sweep.parquet"), rows, &metadata)?;
-    }
     if !quiet {
         match &outcome {
             RunOutcome::Sweep(rows) => {

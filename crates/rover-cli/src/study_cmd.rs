@@ -29,6 +29,13 @@ pub(crate) struct StudyRequest<'a> {
     pub format: Format,
 }
 
+impl StudyRequest<'_> {
+    /// `DIR/NAME/FRICTION/`, where `study`'s results go.
+    fn result_dir(&self, study: &Study) -> PathBuf {
+        self.out.join(self.name).join(study.kind().name())
+    }
+}
+
 /// Runs the study (or this process's shard of it) with every requested friction model.
 pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<ExitCode, ScenarioError> {
     let shard = match request.shard {
@@ -42,7 +49,7 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
         .map(|&kind| Study::new(scenario, kind).map_err(|e| locate(e, request.argument)))
         .collect::<Result<Vec<_>, _>>()?;
     for study in &studies {
-        let dir = request.out.join(request.name).join(study.kind().name());
+        let dir = request.result_dir(study);
         let (existing, what) = match shard {
             Some(shard) => (dir.join("parts").join(shard.file_name()), "part"),
             None => (dir.join(study.table_name()), "study"),
@@ -65,7 +72,7 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
     }
     rover_scenarios::ensure_output_dir(&request.out.join(request.name))?;
     for study in &studies {
-        let dir = request.out.join(request.name).join(study.kind().name());
+        let dir = request.result_dir(study);
         let runs = shard.map_or(study.runs(), |s| s.samples(study.runs()).count());
         let bar = progress_bar_with(request.quiet, runs as u64, "{bar:40} {pos}/{len} {per_sec} eta {eta} {msg}");
         let started = std::time::Instant::now();
@@ -90,7 +97,7 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
                     request.friction_name,
                     request.out.display()
                 );
-                let kept = journal_rows(&dir, shard);
+                let kept = journal_rows(study, &dir, shard);
                 eprintln!(
                     "interrupted: {kept} finished run{} kept in the journal under {}; the runs under way left no files. Continue with: {resume}",
                     if kept == 1 { "" } else { "s" },

@@ -39,6 +39,17 @@ pub const ROW_GROUP_ROWS: usize = 65_536;
 pub const SCENARIO_TOML_KEY: &str = "rover.scenario_toml";
 /// The metadata key of the scenario's hash.
 pub const SCENARIO_HASH_KEY: &str = "rover.scenario_hash";
+/// The key-value metadata of a run's or a study's Parquet file: the scenario as TOML under
+/// [`SCENARIO_TOML_KEY`], and under [`SCENARIO_HASH_KEY`] the SHA-256 of it with the
+/// friction model ([`crate::monte_carlo::scenario_hash`], as in a study's part files).
+#[must_use]
+pub fn scenario_metadata(scenario_toml: &str, kind: crate::FrictionKind) -> Metadata {
+    vec![
+        (SCENARIO_TOML_KEY.to_string(), scenario_toml.to_string()),
+        (SCENARIO_HASH_KEY.to_string(), crate::monte_carlo::scenario_hash(scenario_toml, kind)),
+    ]
+}
+
 /// The zstd level: zstd's own default. The 40 s `serpentine-2d` run (8.3 MB as CSV) takes
 /// 3.00 MB at level 3, 3.01 MB at level 1 and 2.96 MB at level 9, which takes twice as long.
 const ZSTD_LEVEL: i32 = 3;

@@ -216,9 +216,8 @@ pub fn run_to_dir_with(
     run_to_dir_as(scenario, kind, dir, resume, Format::Csv, done)
 }
 
-/// As [`run_to_dir_with`], writing the time series in `format` (`timeseries.parquet` for
-/// [`Format::Parquet`]; a sweep's table is CSV either way, see
-/// [`sweep::write_table_parquet`]).
+/// As [`run_to_dir_with`], writing the time series in `format` (for [`Format::Parquet`],
+/// `timeseries.parquet`, and a sweep's table also as `sweep.parquet` beside `sweep.csv`).
 ///
 /// # Errors
 /// As [`run_to_dir`].
@@ -238,7 +237,12 @@ pub fn run_to_dir_as(
         });
     }
     if scenario.sweep.is_some() {
-        return sweep::run_sweep_with(scenario, kind, dir, resume, done).map(RunOutcome::Sweep);
+        let rows = sweep::run_sweep_with(scenario, kind, dir, resume, done)?;
+        if format == Format::Parquet {
+            let metadata = columnar::scenario_metadata(&to_toml(scenario)?, kind);
+            sweep::write_table_parquet(&dir.join("sweep.parquet"), &rows, &metadata)?;
+        }
+        return Ok(RunOutcome::Sweep(rows));
     }
     if resume && let Some(summary) = output::finished_run(&dir.join("summary.json")) {
         return Ok(RunOutcome::Kept(Box::new(summary)));

@@ -364,9 +364,26 @@ impl RunObserver for TimeseriesColumns {
 /// # Errors
 /// [`ScenarioError::Io`].
 pub fn write_summary(path: &Path, summary: &RunSummary) -> Result<(), ScenarioError> {
+    write_json(path, summary)
+}
+
+/// Writes `value` as pretty JSON and a line break, atomically (summaries, a study's
+/// aggregate and part files).
+///
+/// # Errors
+/// [`ScenarioError::Io`].
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), ScenarioError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| io_error(path, e.into()))?;
+    write_text(path, &(text + "\n"))
+}
+
+/// Writes `text` to `path` atomically.
+///
+/// # Errors
+/// [`ScenarioError::Io`].
+pub fn write_text(path: &Path, text: &str) -> Result<(), ScenarioError> {
     let mut file = AtomicFile::create(path)?;
-    let text = serde_json::to_string_pretty(summary).map_err(|e| io_error(path, e.into()))?;
-    writeln!(file.writer(), "{text}").map_err(|e| io_error(path, e))?;
+    file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
     file.commit()
 }
 

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use rover_sim::Snapshot;
 
-use crate::columnar::{ParquetTimeseriesWriter, SCENARIO_HASH_KEY, SCENARIO_TOML_KEY};
+use crate::columnar::{ParquetTimeseriesWriter, scenario_metadata};
 use crate::output::{RowLayout, TimeseriesWriter};
 use crate::run::RunObserver;
 use crate::{FrictionKind, Scenario, ScenarioError};
@@ -29,6 +29,15 @@ impl Format {
             "csv" => Some(Self::Csv),
             "parquet" => Some(Self::Parquet),
             _ => None,
+        }
+    }
+
+    /// The files' extension: `csv` or `parquet`.
+    #[must_use]
+    pub fn extension(self) -> &'static str {
+        match self {
+            Self::Csv => "csv",
+            Self::Parquet => "parquet",
         }
     }
 
@@ -61,9 +70,7 @@ impl SeriesFile {
         match format {
             Format::Csv => TimeseriesWriter::create(path).map(Self::Csv),
             Format::Parquet => {
-                let toml = crate::to_toml(scenario)?;
-                let hash = crate::monte_carlo::scenario_hash(&toml, kind);
-                let metadata = [(SCENARIO_TOML_KEY.to_string(), toml), (SCENARIO_HASH_KEY.to_string(), hash)];
+                let metadata = scenario_metadata(&crate::to_toml(scenario)?, kind);
                 ParquetTimeseriesWriter::create(path, &metadata).map(|w| Self::Parquet(Box::new(w)))
             }
         }

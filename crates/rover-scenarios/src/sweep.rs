@@ -2,7 +2,6 @@
 //! a table of the whole study.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -10,7 +9,7 @@ use rayon::prelude::*;
 use crate::build::invalid;
 use crate::columnar::{self, Column, ColumnData};
 use crate::config::{Scenario, SweepConfig, TerrainConfig};
-use crate::output::{AtomicFile, io_error, push_number, write_summary};
+use crate::output::{io_error, push_number, write_summary, write_text};
 use crate::run::{Discard, RunSummary, run_prepared};
 use crate::{FrictionKind, ScenarioError};
 
@@ -261,9 +260,7 @@ pub fn write_table(path: &Path, rows: &[(f64, RunSummary)]) -> Result<(), Scenar
         }
         text.push('\n');
     }
-    let mut file = AtomicFile::create(path)?;
-    file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
-    file.commit()
+    write_text(path, &text)
 }
 
 /// Writes the sweep table as Parquet (`sweep.parquet`), atomically, with the columns of

@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 use super::aggregate::{Aggregate, aggregate};
 use super::shard::Shard;
 use super::{SampleRow, Study, matrix_name};
-use crate::columnar::{self, Column, ColumnData, SCENARIO_HASH_KEY, SCENARIO_TOML_KEY};
-use crate::output::{AtomicFile, io_error, push_number};
+use crate::columnar::{self, Column, ColumnData, scenario_metadata};
+use crate::output::{io_error, push_number, write_json, write_text};
 use crate::run::Discard;
 use crate::series_file::{Format, SeriesFile};
 use crate::sweep::{SweepColumn, column_data, push_field, summary_columns};
@@ -112,16 +112,16 @@ pub fn run_study(study: &Study, dir: &Path, options: &StudyOptions<'_>) -> Resul
     let fresh = todo
         .par_iter()
         .map(|&sample| {
+            let prepared = study.prepare(sample)?;
             let row = if options.timeseries {
-                let extension = if options.format == Format::Parquet { "parquet" } else { "csv" };
-                let path = dir.join("timeseries").join(format!("sample_{sample:06}.{extension}"));
-                let scenario = study.scenario(sample)?;
-                let mut writer = SeriesFile::create(&path, options.format, &scenario, study.kind())?;
-                let row = study.run(sample, &mut writer)?;
+                let name = format!("sample_{sample:06}.{}", options.format.extension());
+                let path = dir.join("timeseries").join(name);
+                let mut writer = SeriesFile::create(&path, options.format, &prepared.scenario, study.kind())?;
+                let row = prepared.run(&mut writer)?;
                 writer.finish()?;
                 row
             } else {
-                study.run(sample, &mut Discard)?
+                prepared.run(&mut Discard)?
             };
             journal.lock().map_err(|_| poisoned(&journal_path))?.append(&row)?;
             (options.done)(sample);
@@ -166,12 +166,10 @@ pub fn journal_path(dir: &Path, shard: Option<Shard>) -> PathBuf {
     }
 }
 
-/// The finished runs the journal in `dir` holds (after an interruption).
+/// The finished runs of `study` the journal in `dir` holds (after an interruption).
 #[must_use]
-pub fn journal_rows(dir: &Path, shard: Option<Shard>) -> usize {
-    let Ok(file) = fs::File::open(journal_path(dir, shard)) else { return 0 };
-    let rows = BufReader::new(file).lines().map_while(Result::ok).filter(|l| l.ends_with('}')).count();
-    rows.saturating_sub(1)
+pub fn journal_rows(study: &Study, dir: &Path, shard: Option<Shard>) -> usize {
+    read_journal(&journal_path(dir, shard), study.hash()).len()
 }
 
 /// Writes `samples.csv` (a grid's `sweep.csv`; with [`Format::Parquet`] also its `.parquet`)
@@ -187,12 +185,10 @@ pub fn write_results(
 ) -> Result<Aggregate, ScenarioError> {
     fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
     let aggregate = aggregate(study, rows);
-    let path = dir.join(study.table_name());
-    let mut file = AtomicFile::create(&path)?;
-    file.writer().write_all(samples_csv(study, rows).as_bytes()).map_err(|e| io_error(&path, e))?;
-    file.commit()?;
+    write_text(&dir.join(study.table_name()), &samples_csv(study, rows))?;
     if format == Format::Parquet {
-        write_samples_parquet(&dir.join(study.table_name().replace(".csv", ".parquet")), study, rows)?;
+        let path = dir.join(study.table_name()).with_extension(Format::Parquet.extension());
+        write_samples_parquet(&path, study, rows)?;
     }
     write_json(&dir.join("aggregate.json"), &aggregate)?;
     Ok(aggregate)
@@ -202,20 +198,25 @@ pub fn write_results(
 /// designs), the varied fields' values, then the summary columns of `sweep.csv`.
 #[must_use]
 pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
-    let (header, columns) = table_layout(study, rows);
-    let sobol = study.sampling() == Some(super::Sampling::Sobol);
+    let layout = TableLayout::of(study, rows);
+    let mut header: Vec<String> = vec![layout.index.into()];
+    if layout.sobol {
+        header.push("matrix".into());
+    }
+    header.extend(study.labels().iter().map(|l| csv_field(l)));
+    header.extend(layout.columns.iter().map(|c| c.name.to_string()));
     let mut text = header.join(",");
     text.push('\n');
     for r in rows {
         let _ = write!(text, "{},", r.sample);
-        if sobol {
+        if layout.sobol {
             let _ = write!(text, "{},", matrix_name(&study.role(r.sample)));
         }
         for &value in &r.values {
             push_number(&mut text, value);
             text.push(',');
         }
-        for (index, column) in columns.iter().enumerate() {
+        for (index, column) in layout.columns.iter().enumerate() {
             if index > 0 {
                 text.push(',');
             }
@@ -233,46 +234,47 @@ pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
 /// # Errors
 /// [`ScenarioError::Io`].
 pub fn write_samples_parquet(path: &Path, study: &Study, rows: &[SampleRow]) -> Result<(), ScenarioError> {
-    let (header, columns) = table_layout(study, rows);
+    let layout = TableLayout::of(study, rows);
     let mut out = vec![Column {
-        name: header[0].clone(),
+        name: layout.index.into(),
         data: ColumnData::I64(rows.iter().map(|r| i64::try_from(r.sample).unwrap_or(i64::MAX)).collect()),
     }];
-    let mut names = header[1..].iter();
-    if study.sampling() == Some(super::Sampling::Sobol) {
-        names.next();
+    if layout.sobol {
         out.push(Column {
             name: "matrix".into(),
             data: ColumnData::Text(rows.iter().map(|r| matrix_name(&study.role(r.sample))).collect()),
         });
     }
-    for (j, name) in names.by_ref().take(study.labels().len()).enumerate() {
-        out.push(Column { name: name.clone(), data: ColumnData::F64(rows.iter().map(|r| r.values[j]).collect()) });
+    for (j, label) in study.labels().into_iter().enumerate() {
+        out.push(Column { name: label.into(), data: ColumnData::F64(rows.iter().map(|r| r.values[j]).collect()) });
     }
-    for column in columns {
+    for column in layout.columns {
         out.push(Column {
             name: column.name.to_string(),
             data: column_data(column, rows.iter().map(|r| (f64::NAN, &r.summary))),
         });
     }
-    let metadata = [
-        (SCENARIO_TOML_KEY.to_string(), study.scenario_toml().to_string()),
-        (SCENARIO_HASH_KEY.to_string(), study.hash().to_string()),
-    ];
-    columnar::write_table(path, &out, &metadata)
+    columnar::write_table(path, &out, &scenario_metadata(study.scenario_toml(), study.kind()))
 }
 
-/// The header of the table of runs and its summary columns.
-fn table_layout(study: &Study, rows: &[SampleRow]) -> (Vec<String>, Vec<&'static SweepColumn>) {
-    let soil = !rows.is_empty() && rows.iter().all(|r| r.summary.soil.is_some());
-    let columns = summary_columns(soil);
-    let mut header: Vec<String> = vec![if study.is_grid() { "point" } else { "sample" }.into()];
-    if study.sampling() == Some(super::Sampling::Sobol) {
-        header.push("matrix".into());
+/// The shape of the table of runs, for `samples.csv` and `samples.parquet`: the index
+/// column's name, whether a `matrix` column follows, then (after the varied fields) the
+/// summary columns.
+struct TableLayout {
+    index: &'static str,
+    sobol: bool,
+    columns: Vec<&'static SweepColumn>,
+}
+
+impl TableLayout {
+    fn of(study: &Study, rows: &[SampleRow]) -> Self {
+        let soil = !rows.is_empty() && rows.iter().all(|r| r.summary.soil.is_some());
+        Self {
+            index: if study.is_grid() { "point" } else { "sample" },
+            sobol: study.sampling() == Some(super::Sampling::Sobol),
+            columns: summary_columns(soil),
+        }
     }
-    header.extend(study.labels().iter().map(|l| csv_field(l)));
-    header.extend(columns.iter().map(|c| c.name.to_string()));
-    (header, columns)
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
@@ -295,7 +297,7 @@ pub fn merge(parts: &[PathBuf]) -> Result<(Study, Vec<SampleRow>), ScenarioError
     let mut rows = Vec::new();
     for path in parts {
         let text = fs::read_to_string(path).map_err(|e| refuse(path, format!("cannot read the part file: {e}")))?;
-        let part: Part = serde_json::from_str(&text)
+        let mut part: Part = serde_json::from_str(&text)
             .map_err(|e| refuse(path, format!("not a part file of `rover run --shard` ({e})")))?;
         if part.format != PART_FORMAT {
             return Err(refuse(path, format!("format `{}`, expected `{PART_FORMAT}`", part.format)));
@@ -324,9 +326,9 @@ pub fn merge(parts: &[PathBuf]) -> Result<(Study, Vec<SampleRow>), ScenarioError
                 ));
             }
         }
-        rows.extend(part.rows.iter().cloned());
+        rows.append(&mut part.rows);
         if first.is_none() {
-            first = Some((path.clone(), Part { rows: Vec::new(), ..part }));
+            first = Some((path.clone(), part));
         }
     }
     let Some((first_path, first)) = first else { unreachable!("parts is not empty") };
@@ -371,9 +373,7 @@ impl Journal {
             text.push_str(&serde_json::to_string(row).map_err(|e| io_error(path, e.into()))?);
             text.push('\n');
         }
-        let mut file = AtomicFile::create(path)?;
-        file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
-        file.commit()?;
+        write_text(path, &text)?;
         let file = fs::OpenOptions::new().append(true).open(path).map_err(|e| io_error(path, e))?;
         Ok(Self { path: path.to_path_buf(), file })
     }
@@ -400,14 +400,6 @@ fn read_journal(path: &Path, hash: &str) -> BTreeMap<usize, SampleRow> {
         .filter_map(|line| serde_json::from_str::<SampleRow>(&line).ok())
         .map(|row| (row.sample, row))
         .collect()
-}
-
-/// Writes `value` as pretty JSON, atomically.
-fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ScenarioError> {
-    let mut file = AtomicFile::create(path)?;
-    let text = serde_json::to_string_pretty(value).map_err(|e| io_error(path, e.into()))?;
-    writeln!(file.writer(), "{text}").map_err(|e| io_error(path, e))?;
-    file.commit()
 }
 
 fn poisoned(path: &Path) -> ScenarioError {

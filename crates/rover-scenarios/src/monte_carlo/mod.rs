@@ -25,7 +25,7 @@ use rover_uncertainty::{Design, Distribution, Matrix, Role};
 pub use config::{MonteCarloConfig, Sampling, VaryConfig};
 
 use crate::run::{Discard, RunObserver, RunSummary, run_prepared};
-use crate::{FrictionKind, Scenario, ScenarioError};
+use crate::{FrictionKind, Prepared, Scenario, ScenarioError};
 
 /// A planned study: the scenario, its varied fields and the design, all checked.
 #[derive(Debug, Clone)]
@@ -74,6 +74,30 @@ pub struct SampleRow {
     pub values: Vec<f64>,
     /// The run's summary.
     pub summary: RunSummary,
+}
+
+/// A sample ready to run: its values written into the scenario, checked and built.
+#[derive(Debug)]
+pub struct PreparedSample {
+    /// Sample index.
+    pub sample: usize,
+    /// The varied fields' values.
+    pub values: Vec<f64>,
+    /// The sample's scenario.
+    pub scenario: Scenario,
+    prepared: Prepared,
+    kind: FrictionKind,
+}
+
+impl PreparedSample {
+    /// Runs it (no time series unless `observer` records them).
+    ///
+    /// # Errors
+    /// The run's errors (an interruption among them).
+    pub fn run(self, observer: &mut dyn RunObserver) -> Result<SampleRow, ScenarioError> {
+        let summary = run_prepared(&self.scenario, self.kind, self.prepared, observer)?;
+        Ok(SampleRow { sample: self.sample, values: self.values, summary })
+    }
 }
 
 impl Study {
@@ -288,31 +312,38 @@ impl Study {
         }
     }
 
-    /// The scenario of run `sample`.
+    /// Run `sample`'s values written into the scenario, checked and built, ready to run.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] if the values together make an invalid scenario (each alone
     /// is valid, but two fields can constrain each other).
-    pub fn scenario(&self, sample: usize) -> Result<Scenario, ScenarioError> {
+    pub fn prepare(&self, sample: usize) -> Result<PreparedSample, ScenarioError> {
         let values = self.values(sample);
-        self.with_values(&values).map_err(|e| match e {
-            ScenarioError::Invalid { path, message } => ScenarioError::Invalid {
+        let assignments = self.fields.iter().zip(&values).map(|(f, &v)| (f.paths.as_slice(), v, f.integer));
+        match self.build(assignments) {
+            Ok((scenario, prepared)) => Ok(PreparedSample { sample, values, scenario, prepared, kind: self.kind }),
+            Err(ScenarioError::Invalid { path, message }) => Err(ScenarioError::Invalid {
                 path: format!("monte_carlo sample {sample}: {path}"),
                 message: format!("{message} (the sample's values: {})", self.describe(&values)),
-            },
-            other => other,
-        })
+            }),
+            Err(other) => Err(other),
+        }
+    }
+
+    /// The scenario of run `sample`.
+    ///
+    /// # Errors
+    /// As [`Study::prepare`].
+    pub fn scenario(&self, sample: usize) -> Result<Scenario, ScenarioError> {
+        self.prepare(sample).map(|p| p.scenario)
     }
 
     /// Runs sample `sample` (no time series unless `observer` records them).
     ///
     /// # Errors
-    /// As [`Study::scenario`], and the run's own errors (an interruption among them).
+    /// As [`Study::prepare`], and the run's own errors (an interruption among them).
     pub fn run(&self, sample: usize, observer: &mut dyn RunObserver) -> Result<SampleRow, ScenarioError> {
-        let scenario = self.scenario(sample)?;
-        let prepared = crate::prepare(&scenario, self.kind)?;
-        let summary = run_prepared(&scenario, self.kind, prepared, observer)?;
-        Ok(SampleRow { sample, values: self.values(sample), summary })
+        self.prepare(sample)?.run(observer)
     }
 
     /// Runs sample `sample` without recording anything.
@@ -329,31 +360,41 @@ impl Study {
         pairs.join(", ")
     }
 
-    /// The base scenario with `values` written into the varied fields, built (validated).
-    fn with_values(&self, values: &[f64]) -> Result<Scenario, ScenarioError> {
+    /// The base scenario with each (paths, value, integer) of `assignments` written in, read
+    /// back and built: what `rover run` would accept.
+    fn build<'a>(
+        &self,
+        assignments: impl Iterator<Item = (&'a [String], f64, bool)>,
+    ) -> Result<(Scenario, Prepared), ScenarioError> {
         let mut doc = self.doc.clone();
-        for (field, &value) in self.fields.iter().zip(values) {
-            for path in &field.paths {
-                key_path::set(&mut doc, path, value, field.integer);
+        for (paths, value, integer) in assignments {
+            for path in paths {
+                key_path::set(&mut doc, path, value, integer);
             }
         }
         let scenario: Scenario = toml::Value::Table(doc)
             .try_into()
             .map_err(|e: toml::de::Error| invalid("monte_carlo", e.to_string().trim().replace('\n', " ").as_str()))?;
-        crate::prepare(&scenario, self.kind)?;
-        Ok(scenario)
+        let prepared = crate::prepare(&scenario, self.kind)?;
+        Ok((scenario, prepared))
     }
 
-    /// The base scenario with only field `index` (not yet planned) set to `value`, validated.
+    /// Whether the base scenario with only `target` (not yet planned) set to `value` is valid.
     fn check_one(&self, target: &key_path::Target, value: f64) -> Result<(), ScenarioError> {
-        let mut doc = self.doc.clone();
-        for path in &target.paths {
-            key_path::set(&mut doc, path, value, target.integer);
+        self.build(std::iter::once((target.paths.as_slice(), value, target.integer))).map(drop)
+    }
+
+    /// `value` of the field `label` (`target`) checked for entry key `at`: finite, whole for
+    /// an integer field, and inside the field's valid range.
+    fn check_value(&self, at: &str, label: &str, target: &key_path::Target, value: f64) -> Result<(), ScenarioError> {
+        if !value.is_finite() {
+            return Err(invalid(at, &format!("must be finite ({label}), got {value}")));
         }
-        let scenario: Scenario = toml::Value::Table(doc)
-            .try_into()
-            .map_err(|e: toml::de::Error| invalid("monte_carlo", e.to_string().trim().replace('\n', " ").as_str()))?;
-        crate::prepare(&scenario, self.kind).map(|_| ())
+        if target.integer && value.fract() != 0.0 {
+            return Err(invalid(at, &format!("must be a whole number ({label} takes whole numbers), got {value}")));
+        }
+        self.check_one(target, value)
+            .map_err(|e| invalid(at, &format!("{value} is outside the valid range of {label}: {e}")))
     }
 
     /// Resolves entry `index` and checks its distribution against the field's range.
@@ -361,15 +402,9 @@ impl Study {
         let at = |key: &str| format!("monte_carlo.vary[{index}].{key}");
         let label = vary.path().to_string();
         let target = key_path::resolve(&self.doc, &label).map_err(|message| invalid(&at("path"), &message))?;
-        let outside = |key: &str, value: f64, error: ScenarioError| {
-            invalid(&at(key), &format!("{value} is outside the valid range of {label}: {error}"))
-        };
-        let check = |key: &str, value: f64| -> Result<(), ScenarioError> {
-            if target.integer && value.fract() != 0.0 {
-                return Err(invalid(&at(key), &format!("{label} takes whole numbers, got {value}")));
-            }
-            self.check_one(&target, value).map_err(|e| outside(key, value, e))
-        };
+        let check = |key: &str, value: f64| self.check_value(&at(key), &label, &target, value);
+        let entry = format!("monte_carlo.vary[{index}]");
+        let validate = |d: &Distribution| d.validate().map_err(|e| crate::error::at(&entry, e));
         if target.integer && !matches!(vary, VaryConfig::Choice { .. }) {
             return Err(invalid(
                 &at("distribution"),
@@ -379,14 +414,14 @@ impl Study {
         let distribution = match vary {
             VaryConfig::Uniform { low, high, .. } => {
                 let distribution = Distribution::Uniform { low: *low, high: *high };
-                distribution.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                validate(&distribution)?;
                 check("low", *low)?;
                 check("high", *high)?;
                 distribution
             }
             VaryConfig::Choice { values, .. } => {
                 let distribution = Distribution::Choice { values: values.clone() };
-                distribution.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                validate(&distribution)?;
                 for (k, &value) in values.iter().enumerate() {
                     check(&format!("values[{k}]"), value)?;
                 }
@@ -394,26 +429,29 @@ impl Study {
             }
             VaryConfig::Normal { mean, sd, low, high, .. } => {
                 let loose = Distribution::Normal { mean: *mean, sd: *sd, low: f64::NEG_INFINITY, high: f64::INFINITY };
-                loose.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                validate(&loose)?;
                 check("mean", *mean)?;
                 let (valid_low, valid_high) = self.valid_range(&target, *mean, *sd, false);
                 let (low, high) = truncation(&at, *low, *high, valid_low, valid_high, &check)?;
-                Distribution::Normal { mean: *mean, sd: *sd, low, high }
+                // The truncated one again: its interval must hold some probability.
+                let truncated = Distribution::Normal { mean: *mean, sd: *sd, low, high };
+                validate(&truncated)?;
+                truncated
             }
             VaryConfig::Lognormal { mu, sigma, low, high, .. } => {
                 let loose = Distribution::LogNormal { mu: *mu, sigma: *sigma, low: 0.0, high: f64::INFINITY };
-                loose.validate().map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
+                validate(&loose)?;
                 let median = mu.exp();
                 check("mu", median).map_err(|_| {
                     invalid(&at("mu"), &format!("the median exp(mu) = {median} is outside the valid range of {label}"))
                 })?;
                 let (valid_low, valid_high) = self.valid_range(&target, *mu, *sigma, true);
                 let (low, high) = truncation(&at, *low, *high, valid_low.max(0.0), valid_high, &check)?;
-                Distribution::LogNormal { mu: *mu, sigma: *sigma, low, high }
+                let truncated = Distribution::LogNormal { mu: *mu, sigma: *sigma, low, high };
+                validate(&truncated)?;
+                truncated
             }
         };
-        let planned = Distribution::validate(&distribution);
-        planned.map_err(|e| crate::error::at(&format!("monte_carlo.vary[{index}]"), e))?;
         let description = describe_vary(vary);
         Ok(Field { label, paths: target.paths, integer: target.integer, distribution: Some(distribution), description })
     }
@@ -458,12 +496,7 @@ impl Study {
         };
         for (k, &value) in values.iter().enumerate() {
             let key = if axis.values.is_some() { format!("values[{k}]") } else { "from".into() };
-            if !value.is_finite() || (target.integer && value.fract() != 0.0) {
-                let rule = if target.integer { "a whole number" } else { "finite" };
-                return Err(invalid(&at(&key), &format!("must be {rule} ({label}), got {value}")));
-            }
-            self.check_one(&target, value)
-                .map_err(|e| invalid(&at(&key), &format!("{value} is outside the valid range of {label}: {e}")))?;
+            self.check_value(&at(&key), &label, &target, value)?;
         }
         let description = match (&axis.values, axis.from, axis.to, axis.step) {
             (Some(v), ..) => format!("values = {v:?}"),
