@@ -69,13 +69,15 @@ fn histogram(name: &str, values: &[f64], low: f64, high: f64, count: usize) -> S
     Series::line(name, xs, ys)
 }
 
+/// A figure of `panels` panels, three to a row.
+fn panel_grid(panels: usize, title: &str) -> Figure {
+    let rows = panels.div_ceil(3).max(1);
+    Figure::new(1200, 360 * rows as u32).grid(rows, 3).title(title)
+}
+
 fn histograms(rows: &[SampleRow], metrics: &[Metric]) -> Figure {
     let shown: Vec<&Metric> = metrics.iter().filter(|m| m.name != "success").collect();
-    let cols = 3;
-    let grid_rows = shown.len().div_ceil(cols).max(1);
-    let mut figure = Figure::new(1200, 360 * grid_rows as u32)
-        .grid(grid_rows, cols)
-        .title("Distribution of each metric over the runs");
+    let mut figure = panel_grid(shown.len(), "Distribution of each metric over the runs");
     for metric in shown {
         let all: Vec<f64> = rows.iter().filter_map(|r| (metric.of)(&r.summary)).filter(|v| v.is_finite()).collect();
         let done: Vec<f64> = rows
@@ -114,11 +116,7 @@ fn influence(study: &Study, rows: &[SampleRow], aggregate: &Aggregate, metrics: 
             Some((m, j, format!("{} = {:.3}", top.measure, top.value)))
         })
         .collect();
-    let cols = 3;
-    let grid_rows = shown.len().div_ceil(cols).max(1);
-    let mut figure = Figure::new(1200, 360 * grid_rows as u32)
-        .grid(grid_rows, cols)
-        .title("Each metric against its most influential field");
+    let mut figure = panel_grid(shown.len(), "Each metric against its most influential field");
     for (metric, j, measure) in shown {
         let points = |completed: bool| -> (Vec<f64>, Vec<f64>) {
             rows.iter()
