@@ -82,6 +82,10 @@ const KEYS: &[(&str, &str)] = &[
     ("description", "one line"),
     ("duration", "s, > 0, a whole number of control periods (the time limit of closed-loop runs)"),
     ("simulation.control_period", "s, > 0 (reference 0.01)"),
+    (
+        "simulation.input_lookahead",
+        "true: under a voltage schedule, steps may span control instants until its next change; false: a step ends at every instant (as in the FMU)",
+    ),
     ("simulation.slip_integrator.method", "rosenbrock23 | ros2 | dopri5 | rk4"),
     ("simulation.slip_integrator.rtol", "relative tolerance, in (0, 1)"),
     ("simulation.slip_integrator.atol", "absolute tolerance, > 0, state units"),

@@ -57,6 +57,17 @@ pub struct SimulationConfig {
     pub slip_integrator: IntegratorConfig,
     /// Integrator for the torque model (the reference uses RK4 at 0.01 s).
     pub torque_integrator: IntegratorConfig,
+    /// Whether an input that knows when its voltages change next (the open-loop schedule)
+    /// lets the integrator step across the control instants until then
+    /// (`rover_sim::Simulation::hold_inputs_until`). `false` lands a step on every control
+    /// instant, as a co-simulation master that cannot see its inputs ahead makes the FMU do
+    /// (docs/fmu.md). Default `true`.
+    #[serde(default = "input_lookahead_default")]
+    pub input_lookahead: bool,
+}
+
+fn input_lookahead_default() -> bool {
+    true
 }
 
 impl Default for SimulationConfig {
@@ -65,6 +76,7 @@ impl Default for SimulationConfig {
             control_period: 0.01,
             slip_integrator: IntegratorConfig::stiff_default(),
             torque_integrator: IntegratorConfig::REFERENCE_RK4,
+            input_lookahead: true,
         }
     }
 }

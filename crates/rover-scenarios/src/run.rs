@@ -281,6 +281,7 @@ pub fn run_prepared(
     let end = steps as f64 * sim.control_period();
     let waypoints_total = controller.progress().map_or(0, |p| p.total);
     let mut finished = false;
+    let lookahead = scenario.simulation.input_lookahead;
     let on_soil = kind == FrictionKind::Soil;
     let mut soil = SoilWatch::default();
     let limits: Vec<f64> = sim.rover().wheels().iter().map(|w| w.motor.applied_voltage(f64::MAX).abs()).collect();
@@ -291,7 +292,7 @@ pub fn run_prepared(
         }
         // The controller sees the state at this instant; its voltages hold for the next period.
         let status = controller.update(&sim, &mut voltages);
-        if let Some(until) = controller.inputs_hold_until(sim.time(), sim.control_period()) {
+        if lookahead && let Some(until) = controller.inputs_hold_until(sim.time(), sim.control_period()) {
             sim.hold_inputs_until(until.min(end));
         }
         max_cross_track = max_cross_track.max(status.cross_track_error.abs());
