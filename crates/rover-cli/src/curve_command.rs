@@ -18,6 +18,11 @@ impl CommandError {
         Self { message: one_line(&message.into()), input: true }
     }
 
+    /// A failure while writing (exit code 1), its message on one line.
+    pub(crate) fn failure(message: impl Into<String>) -> Self {
+        Self { message: one_line(&message.into()), input: false }
+    }
+
     /// The message, on one line.
     pub(crate) fn message(&self) -> &str {
         &self.message

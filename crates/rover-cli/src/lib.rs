@@ -4,6 +4,7 @@
 //! [`Registry`] of tyre models and controllers, which its scenario files then name.
 
 mod curve_command;
+mod fmu_cmd;
 mod soil_cmd;
 mod study_cmd;
 mod tyre_cmd;
@@ -116,6 +117,11 @@ enum Command {
         #[arg(long, default_value = "csv", value_parser = format_choice)]
         format: Format,
     },
+    /// Pack a scenario as an FMI 2.0 co-simulation FMU: the wheel voltages in; the pose,
+    /// the body velocities and each wheel's speed, current, slips and forces out; the
+    /// scenario's numeric fields as parameters (docs/fmu.md).
+    #[command(after_help = EXIT_CODES)]
+    Fmu(fmu_cmd::FmuArgs),
     /// Print (CSV), compare or plot the friction curves of the tyre models.
     Tyre(tyre_cmd::TyreArgs),
     /// Print (CSV) or plot the sinkage, drawbar pull, lateral force and torque of one rigid
@@ -379,6 +385,7 @@ fn run_paper(out: &std::path::Path, quiet: bool, quick: bool, force: bool, resum
 fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
     match command {
         Command::Tyre(args) => Ok(tyre_cmd::main(args)),
+        Command::Fmu(args) => Ok(fmu_cmd::main(args)),
         Command::Soil(args) => Ok(soil_cmd::main(args)),
         Command::Compare { scenario, friction, tyre, out, force, quiet } => {
             Ok(compare(&scenario, &friction, &tyre, &out, force, quiet))

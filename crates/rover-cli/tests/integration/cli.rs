@@ -397,6 +397,7 @@ fn the_readme_walk_through_works_line_by_line() {
         "my.toml",
         "out/my/slip/summary.json",
         "out/serpentine-mc/slip/report.html",
+        "rover.fmu",
     ] {
         assert!(dir.join(written).is_file(), "{written}");
     }

@@ -2,6 +2,7 @@
 //! test binary so that the suite builds and links once per crate.
 
 mod cli;
+mod fmu;
 mod monte_carlo;
 mod parquet_output;
 mod soil;
