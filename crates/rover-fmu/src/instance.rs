@@ -48,6 +48,16 @@ pub struct Instance {
     snapshot_valid: bool,
 }
 
+/// Where `fmi2GetReal` finds a variable's value.
+enum Read {
+    /// In the snapshot's `eta`, then `nu`.
+    Body(usize),
+    /// In a wheel's snapshot.
+    Wheel(usize, WheelQuantity),
+    /// In the values the importer set (inputs, parameters).
+    Stored,
+}
+
 /// Relative tolerance on the importer's times: its communication points are sums or
 /// products of its step size, ours whole control periods.
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -257,13 +267,18 @@ impl Instance {
         if variable.base_type != BaseType::Real {
             return Err(FmuError::WrongType { vr, name: variable.name.clone(), call: "fmi2GetReal" });
         }
-        let role = variable.role.clone();
-        match role {
-            Role::Body(i) => {
+        // Copied out of the table (no allocation), so that the snapshot can borrow `self`.
+        let read = match &variable.role {
+            Role::Body(i) => Read::Body(*i),
+            Role::Wheel { wheel, quantity } => Read::Wheel(*wheel, *quantity),
+            _ => Read::Stored,
+        };
+        match read {
+            Read::Body(i) => {
                 let snapshot = self.snapshot()?;
                 Ok(if i < 6 { snapshot.eta[i] } else { snapshot.nu[i - 6] })
             }
-            Role::Wheel { wheel, quantity } => {
+            Read::Wheel(wheel, quantity) => {
                 let snapshot = self.snapshot()?;
                 let w = &snapshot.wheels[wheel];
                 let c = &w.contact;
@@ -277,7 +292,7 @@ impl Instance {
                     WheelQuantity::Load => c.load,
                 })
             }
-            _ => match &self.values[vr as usize - 1] {
+            Read::Stored => match &self.values[vr as usize - 1] {
                 Start::Real(x) => Ok(*x),
                 _ => Err(FmuError::WrongType {
                     vr,
