@@ -650,6 +650,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_panic_becomes_fmi2_error_and_fails_the_instance() {
+        let scenario = rover_scenarios::builtin("straight-line").unwrap();
+        let toml = rover_scenarios::to_toml(&scenario).unwrap();
+        let component = Component {
+            instance: Instance::new(&toml, "straight-line", "slip").unwrap(),
+            name: CString::new("test").unwrap(),
+            logger: None,
+            environment: std::ptr::null_mut(),
+            logging_on: false,
+            strings: Vec::new(),
+        };
+        let c = Box::into_raw(Box::new(component)).cast::<c_void>();
+        let status = with_component(c, "fmi2Test", |_| panic!("a bug"));
+        assert_eq!(status, ERROR);
+        // SAFETY: `c` is the box made above, freed once here.
+        let component = unsafe { Box::from_raw(c.cast::<Component>()) };
+        assert_eq!(component.instance.phase(), crate::Phase::Error);
+        assert_eq!(with_component(std::ptr::null_mut(), "fmi2Test", |_| Ok(OK)), ERROR, "a null instance");
+    }
+
+    #[test]
     fn resource_uris_become_paths() {
         assert_eq!(uri_to_path("file:///tmp/a%20b/resources/"), Some(PathBuf::from("/tmp/a b/resources/")));
         assert_eq!(uri_to_path("file://localhost/tmp/x"), Some(PathBuf::from("/tmp/x")));

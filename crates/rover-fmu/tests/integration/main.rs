@@ -4,4 +4,5 @@
 mod common;
 mod instance_errors;
 mod model_description;
+mod no_allocation;
 mod same_as_cli;
