@@ -1,6 +1,6 @@
-//! One FMU instance as safe Rust: FMI 2.0's co-simulation state machine over the same
-//! [`Simulation`] that `rover run` steps. The C functions (`ffi.rs`) only translate
-//! pointers and statuses to and from this.
+//! One FMU instance as safe Rust: FMI 2.0's co-simulation state machine (3.0's, without
+//! event mode, maps onto it) over the same [`Simulation`] that `rover run` steps. The C
+//! functions (`ffi/`) only translate pointers and statuses to and from this.
 
 use rover_scenarios::{FrictionKind, Scenario, from_toml, prepare, to_toml, value_at_mut};
 use rover_sim::{Simulation, Snapshot};

@@ -78,3 +78,15 @@ fn bad_input_is_refused_with_exit_code_2_and_nothing_written() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_fmi_3_fmu_has_its_library_under_the_fmi_3_platform_name() {
+    let dir = temp_dir("fmi3");
+    let fmu = dir.join("rover3.fmu");
+    let out = rover(&["fmu", "straight-line", "--fmi", "3", "--out", fmu.to_str().unwrap(), "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let names = zip_names(&std::fs::read(&fmu).unwrap());
+    assert!(names.iter().any(|n| n == "binaries/x86_64-linux/rover_fmu.so"), "{names:?}");
+    assert!(!names.iter().any(|n| n.starts_with("binaries/linux64")), "{names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,5 +1,6 @@
 """The rover FMU in FMPy, as an importer uses it: validation, the same results as
-`rover run`, several instances, and errors that are statuses and log lines, not crashes.
+`rover run`, several instances, and errors that are statuses and log lines, not crashes,
+for FMI 2.0 and FMI 3.0 alike.
 
 Run by `scripts/fmu-test.sh` (in .ci/run) in a virtual environment with FMPy from PyPI;
 ROVER_BIN names the `rover` program, whose build also holds the FMU's library.
@@ -33,10 +34,13 @@ def work(tmp_path_factory):
     return tmp_path_factory.mktemp("fmu")
 
 
-def make_fmu(work: Path, scenario: str, *extra: str) -> Path:
-    path = work / f"{Path(scenario).stem}{'-'.join(('',) + extra)}.fmu"
+VERSIONS = ["2", "3"]
+
+
+def make_fmu(work: Path, scenario: str, version: str = "2") -> Path:
+    path = work / f"{Path(scenario).stem}-fmi{version}.fmu"
     if not path.exists():
-        done = rover("fmu", scenario, "--out", str(path), "--quiet", *extra)
+        done = rover("fmu", scenario, "--fmi", version, "--out", str(path), "--quiet")
         assert done.returncode == 0, done.stderr
     return path
 
@@ -80,14 +84,18 @@ def largest_difference(result, series, rows=slice(None)) -> float:
     return max(float(np.abs(result[n] - series[n][rows]).max()) for n in OUTPUTS)
 
 
-def test_the_fmu_validates(work):
+@pytest.mark.parametrize("version", VERSIONS)
+def test_the_fmu_validates(work, version):
     for scenario in ["straight-line", "serpentine-2d", "serpentine-3d"]:
-        assert validate_fmu(str(make_fmu(work, scenario))) == [], scenario
+        fmu = make_fmu(work, scenario, version)
+        assert validate_fmu(str(fmu)) == [], scenario
+        assert read_model_description(str(fmu)).fmiVersion == f"{version}.0"
 
 
-def test_table_one_voltages_reproduce_the_cli_run(work):
+@pytest.mark.parametrize("version", VERSIONS)
+def test_table_one_voltages_reproduce_the_cli_run(work, version):
     # FMPy's steps of one control period: the CLI run that also sees one period ahead.
-    fmu = make_fmu(work, "straight-line")
+    fmu = make_fmu(work, "straight-line", version)
     series = cli_series(work, str(without_lookahead(work)))
     result = simulate_fmu(str(fmu), stop_time=40.0, output_interval=0.01, input=table_one_inputs(), output=OUTPUTS)
     assert len(result) == len(series) == 4001
@@ -95,17 +103,19 @@ def test_table_one_voltages_reproduce_the_cli_run(work):
     assert largest_difference(result, series) <= 1e-9
 
 
-def test_steps_to_each_voltage_change_reproduce_the_default_cli_run(work):
+@pytest.mark.parametrize("version", VERSIONS)
+def test_steps_to_each_voltage_change_reproduce_the_default_cli_run(work, version):
     # Steps of 5 s end where Table I changes: the FMU knows what `rover run` knows.
-    fmu = make_fmu(work, "straight-line")
+    fmu = make_fmu(work, "straight-line", version)
     series = cli_series(work, "straight-line")
     result = simulate_fmu(str(fmu), stop_time=40.0, output_interval=5.0, input=table_one_inputs(), output=OUTPUTS)
     assert len(result) == 9
     assert largest_difference(result, series, slice(None, None, 500)) <= 1e-9
 
 
-def test_the_serpentines_voltages_reproduce_its_closed_loop_run(work):
-    fmu = make_fmu(work, "serpentine-2d")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_the_serpentines_voltages_reproduce_its_closed_loop_run(work, version):
+    fmu = make_fmu(work, "serpentine-2d", version)
     series = cli_series(work, "serpentine-2d")
     voltages = np.column_stack([series[f"V_{k}"] for k in range(1, 5)])
     result = simulate_fmu(
@@ -115,8 +125,9 @@ def test_the_serpentines_voltages_reproduce_its_closed_loop_run(work):
     assert largest_difference(result, series) <= 1e-9
 
 
-def test_the_torque_model_as_a_parameter_reproduces_its_cli_run(work):
-    fmu = make_fmu(work, "straight-line")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_the_torque_model_as_a_parameter_reproduces_its_cli_run(work, version):
+    fmu = make_fmu(work, "straight-line", version)
     series = cli_series(work, "straight-line", friction="torque")
     result = simulate_fmu(
         str(fmu), stop_time=40.0, output_interval=0.01, input=table_one_inputs(), output=OUTPUTS,
@@ -126,86 +137,112 @@ def test_the_torque_model_as_a_parameter_reproduces_its_cli_run(work):
 
 
 class Log:
+    """The FMU's log lines: FMI 2 calls (component, instance, status, category, message),
+    FMI 3 (environment, status, category, message)."""
+
     def __init__(self):
         self.lines = []
 
-    def __call__(self, component, instance, status, category, message):
-        self.lines.append((status, message.decode()))
+    def __call__(self, *args):
+        self.lines.append((args[-3], args[-1].decode()))
 
 
-def open_instance(work: Path, fmu: Path, name: str, log: Log):
-    unzipped = work / f"unzipped-{fmu.stem}"
-    if not unzipped.exists():
-        extract(str(fmu), str(unzipped))
-    description = read_model_description(str(unzipped))
-    instance = instantiate_fmu(str(unzipped), description, fmi_type="CoSimulation", logger=log)
-    refs = {v.name: v.valueReference for v in description.modelVariables}
-    return instance, refs
+class Api:
+    """One instance through FMPy, the same calls in either version."""
+
+    def __init__(self, work: Path, fmu: Path, log: Log):
+        unzipped = work / f"unzipped-{fmu.stem}"
+        if not unzipped.exists():
+            extract(str(fmu), str(unzipped))
+        self.description = read_model_description(str(unzipped))
+        self.version = self.description.fmiVersion[0]
+        self.fmu = instantiate_fmu(str(unzipped), self.description, fmi_type="CoSimulation", logger=log)
+        self.refs = {v.name: v.valueReference for v in self.description.modelVariables}
+
+    def start(self, before_initialisation=lambda api: None):
+        if self.version == "2":
+            self.fmu.setupExperiment(startTime=0.0)
+            before_initialisation(self)
+            self.fmu.enterInitializationMode()
+        else:
+            before_initialisation(self)
+            self.fmu.enterInitializationMode(startTime=0.0)
+        self.fmu.exitInitializationMode()
+
+    def set(self, names, values):
+        refs = [self.refs[n] if isinstance(n, str) else n for n in names]
+        (self.fmu.setReal if self.version == "2" else self.fmu.setFloat64)(refs, values)
+
+    def get(self, names):
+        refs = [self.refs[n] if isinstance(n, str) else n for n in names]
+        return (self.fmu.getReal if self.version == "2" else self.fmu.getFloat64)(refs)
+
+    def step(self, t, h):
+        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+    def get_state(self):
+        return self.fmu.getFMUstate() if self.version == "2" else self.fmu.getFMUState()
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
 
 
-def test_two_instances_in_one_process_give_identical_results(work):
-    fmu = make_fmu(work, "straight-line")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_two_instances_in_one_process_give_identical_results(work, version):
+    fmu = make_fmu(work, "straight-line", version)
     log = Log()
-    (a, refs), (b, _) = open_instance(work, fmu, "a", log), open_instance(work, fmu, "b", log)
-    for instance in (a, b):
-        instance.setupExperiment(startTime=0.0)
-        instance.enterInitializationMode()
-        instance.exitInitializationMode()
-    inputs = [refs[f"V_{k}"] for k in range(1, 5)]
-    outputs = [refs[n] for n in OUTPUTS]
+    a, b = Api(work, fmu, log), Api(work, fmu, log)
+    for api in (a, b):
+        api.start()
+    inputs = [f"V_{k}" for k in range(1, 5)]
     for n in range(1000):
-        volts = [TABLE_ONE[n // 500]] * 4
         rows = []
-        for instance in (a, b):
-            instance.setReal(inputs, volts)
-            instance.doStep(currentCommunicationPoint=n * 0.01, communicationStepSize=0.01)
-            rows.append(instance.getReal(outputs))
+        for api in (a, b):
+            api.set(inputs, [TABLE_ONE[n // 500]] * 4)
+            api.step(n * 0.01, 0.01)
+            rows.append(api.get(OUTPUTS))
         assert rows[0] == rows[1], f"step {n}"
     assert rows[0][OUTPUTS.index("u")] > 0.5
-    for instance in (a, b):
-        instance.terminate()
-        instance.freeInstance()
+    for api in (a, b):
+        api.close()
     assert log.lines == []
 
 
-def test_errors_are_statuses_with_a_log_line_not_crashes(work):
-    fmu = make_fmu(work, "straight-line")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_errors_are_statuses_with_a_log_line_not_crashes(work, version):
+    fmu = make_fmu(work, "straight-line", version)
     log = Log()
-    instance, refs = open_instance(work, fmu, "errors", log)
-    instance.setupExperiment(startTime=0.0)
-    instance.enterInitializationMode()
-    instance.exitInitializationMode()
+    api = Api(work, fmu, log)
+    api.start()
     with pytest.raises(FMICallException):
-        instance.getReal([99999])
+        api.get([99999])
     assert "no variable has value reference 99999" in log.lines[-1][1]
     with pytest.raises(FMICallException):
-        instance.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.015)
+        api.step(0.0, 0.015)
     assert "not a whole multiple of the control period 0.01 s" in log.lines[-1][1]
     with pytest.raises(FMICallException):
-        instance.setReal([refs["x"]], [1.0])
+        api.set(["x"], [1.0])
     assert "x cannot be set: it is an output" in log.lines[-1][1]
     with pytest.raises(FMICallException):
-        instance.getFMUstate()
-    assert "canGetAndSetFMUstate" in log.lines[-1][1]
+        api.get_state()
+    assert "cannot save and restore its state" in log.lines[-1][1]
     # Still usable: a valid step goes on from 0, and with the inputs at their start (0 V)
     # the rover stays where it is on flat ground.
-    instance.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.02)
-    assert instance.getReal([refs["x"], refs["u"]]) == [0.0, 0.0]
+    api.step(0.0, 0.02)
+    assert api.get(["x", "u"]) == [0.0, 0.0]
     assert all(status == 3 for status, _ in log.lines)
-    instance.terminate()
-    instance.freeInstance()
+    api.close()
 
 
-def test_an_invalid_parameter_is_refused_at_initialisation_with_the_scenario_files_message(work):
-    fmu = make_fmu(work, "straight-line")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_an_invalid_parameter_is_refused_at_initialisation_with_the_scenario_files_message(work, version):
+    fmu = make_fmu(work, "straight-line", version)
     log = Log()
-    instance, refs = open_instance(work, fmu, "bad-parameter", log)
-    instance.setupExperiment(startTime=0.0)
-    instance.setReal([refs["rover.wheels[*].tyre.c"]], [2.5])
-    instance.enterInitializationMode()
+    api = Api(work, fmu, log)
     with pytest.raises(FMICallException):
-        instance.exitInitializationMode()
-    instance.freeInstance()
+        api.start(lambda api: api.set(["rover.wheels[*].tyre.c"], [2.5]))
+    api.fmu.freeInstance()
     # `rover run` on the same scenario with that value.
     text = rover("show", "straight-line").stdout.replace("c = 1.9 ", "c = 2.5 ")
     edited = work / "straight-line-c.toml"
@@ -217,9 +254,10 @@ def test_an_invalid_parameter_is_refused_at_initialisation_with_the_scenario_fil
     assert message in refused.stderr, (message, refused.stderr)
 
 
-def test_a_description_from_another_fmu_is_refused(work):
-    fmu = make_fmu(work, "straight-line")
-    unzipped = work / "mismatched"
+@pytest.mark.parametrize("version", VERSIONS)
+def test_a_description_from_another_fmu_is_refused(work, version):
+    fmu = make_fmu(work, "straight-line", version)
+    unzipped = work / f"mismatched-{version}"
     if unzipped.exists():
         shutil.rmtree(unzipped)
     extract(str(fmu), str(unzipped))
@@ -236,6 +274,7 @@ def test_bad_input_to_rover_fmu_is_refused_with_exit_code_2(work):
         (["no-such-scenario"], "no-such-scenario"),
         (["serpentine-mc"], "an FMU is one rover"),
         (["straight-line", "--friction", "ice"], "--friction ice"),
+        (["straight-line", "--fmi", "1"], "--fmi 1: give 2 or 3"),
     ]:
         out = work / "refused.fmu"
         done = rover("fmu", *args, "--out", str(out))

@@ -1,32 +1,21 @@
-//! The FMI 2.0 C API (standard section 2.1 and 4.2): each `fmi2…` function checks its
-//! pointers, turns them into Rust values, calls the [`Instance`], and turns the result into
-//! a status, with a line through the importer's logger for every error.
-//!
-//! The only unsafe code of the workspace is here: a C interface takes raw pointers, and
-//! nothing else can read them. Every function body runs under `catch_unwind`, so that a
-//! Rust panic never unwinds into the importer: it becomes `fmi2Error` and a log line, and
-//! the instance is marked failed.
-//!
-//! The types are those of the standard's `fmi2TypesPlatform.h` and `fmi2FunctionTypes.h`
-//! (FMI 2.0.4), written out here: the `fmi-sys` crate has them too, but generates them with
-//! bindgen (libclang) at build time and is made for importers.
-#![allow(unsafe_code, non_snake_case, clippy::missing_safety_doc)]
+//! FMI 2.0's C API (standard sections 2.1 and 4.2), over the shared pieces of `mod.rs`.
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-use crate::{FRICTION_RESOURCE, FmuError, Instance, SCENARIO_RESOURCE, guid};
+use super::{
+    DISCARD, Logger, OK, Status, free, instantiate, no_state, no_variables_of_this_type, not_offered, read_each,
+    read_strings, slice, slice_mut, text, with_component,
+};
+use crate::{FmuError, Instance};
 
 type Fmi2Component = *mut c_void;
-type Fmi2Status = c_int;
+type Fmi2Status = Status;
 type Fmi2Boolean = c_int;
 type Fmi2String = *const c_char;
 type Fmi2ValueReference = u32;
 
-const OK: Fmi2Status = 0;
-const DISCARD: Fmi2Status = 2;
-const ERROR: Fmi2Status = 3;
 /// `fmi2Type`: only co-simulation.
 const CO_SIMULATION: c_int = 1;
 /// `fmi2StatusKind` values the status getters answer.
@@ -34,129 +23,24 @@ const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 
 /// `fmi2CallbackLogger`: variadic, printf-style.
-type Logger = Option<
-    unsafe extern "C" fn(
-        environment: *mut c_void,
-        instance_name: Fmi2String,
-        status: Fmi2Status,
-        category: Fmi2String,
-        message: Fmi2String,
-        ...
-    ),
->;
+pub(super) type CallbackLogger = unsafe extern "C" fn(
+    environment: *mut c_void,
+    instance_name: Fmi2String,
+    status: Fmi2Status,
+    category: Fmi2String,
+    message: Fmi2String,
+    ...
+);
 
 /// `fmi2CallbackFunctions`. The memory functions are not used
 /// (`canNotUseMemoryManagementFunctions="true"`).
 #[repr(C)]
 pub struct CallbackFunctions {
-    logger: Logger,
+    logger: Option<CallbackLogger>,
     allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
     free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
     step_finished: Option<unsafe extern "C" fn(*mut c_void, Fmi2Status)>,
     component_environment: *mut c_void,
-}
-
-/// What an `fmi2Component` points to.
-struct Component {
-    instance: Instance,
-    name: CString,
-    logger: Logger,
-    environment: *mut c_void,
-    logging_on: bool,
-    /// Keeps the strings `fmi2GetString` returned alive until its next call.
-    strings: Vec<CString>,
-}
-
-impl Component {
-    fn log(&self, status: Fmi2Status, category: &CStr, message: &str) {
-        if status < ERROR && !self.logging_on {
-            return;
-        }
-        log_to(self.logger, self.environment, &self.name, status, category, message);
-    }
-}
-
-fn log_to(logger: Logger, environment: *mut c_void, name: &CStr, status: Fmi2Status, category: &CStr, message: &str) {
-    let Some(logger) = logger else { return };
-    let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
-    // SAFETY: the importer's logger, called as the standard defines it; the message goes as
-    // a `%s` argument, so that a `%` in it is not read as a format.
-    unsafe { logger(environment, name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr()) };
-}
-
-/// Runs `body` on the component behind `c`: a null component, an error and a panic all
-/// become `fmi2Error`, with a log line for the last two.
-fn with_component(
-    c: Fmi2Component,
-    call: &'static str,
-    body: impl FnOnce(&mut Component) -> Result<Fmi2Status, FmuError>,
-) -> Fmi2Status {
-    if c.is_null() {
-        return ERROR;
-    }
-    // SAFETY: a non-null component is one `fmi2Instantiate` returned and `fmi2FreeInstance`
-    // has not freed (the importer's side of the standard); an instance is used from one
-    // thread at a time (standard section 2.1.5).
-    let component = unsafe { &mut *c.cast::<Component>() };
-    match catch_unwind(AssertUnwindSafe(|| body(component))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(error)) => {
-            component.log(ERROR, c"logStatusError", &error.to_string());
-            ERROR
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_owned())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            component.instance.fail();
-            component.log(ERROR, c"logStatusError", &format!("{call}: internal error (a Rust panic): {what}"));
-            ERROR
-        }
-    }
-}
-
-/// The `n` elements at `pointer`, or an empty slice for `n = 0`.
-///
-/// # Safety
-/// For `n > 0`, `pointer` points to `n` initialised elements (the importer's side).
-unsafe fn slice<'a, T>(pointer: *const T, n: usize) -> Result<&'a [T], FmuError> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if pointer.is_null() {
-        return Err(FmuError::Unsupported("a null array was given with a non-zero length".into()));
-    }
-    // SAFETY: as the function's contract.
-    Ok(unsafe { std::slice::from_raw_parts(pointer, n) })
-}
-
-/// As [`slice`], to write to.
-///
-/// # Safety
-/// For `n > 0`, `pointer` points to `n` writable elements.
-unsafe fn slice_mut<'a, T>(pointer: *mut T, n: usize) -> Result<&'a mut [T], FmuError> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if pointer.is_null() {
-        return Err(FmuError::Unsupported("a null array was given with a non-zero length".into()));
-    }
-    // SAFETY: as the function's contract.
-    Ok(unsafe { std::slice::from_raw_parts_mut(pointer, n) })
-}
-
-/// A C string, or `None` for a null pointer.
-///
-/// # Safety
-/// A non-null `s` is a NUL-terminated string.
-unsafe fn text<'a>(s: Fmi2String) -> Option<&'a str> {
-    if s.is_null() {
-        return None;
-    }
-    // SAFETY: as the function's contract.
-    unsafe { CStr::from_ptr(s) }.to_str().ok()
 }
 
 /// The folder of a `file:` URI (`file:///tmp/x/resources/`, `file:/tmp/x/resources`),
@@ -182,28 +66,6 @@ fn uri_to_path(uri: &str) -> Option<PathBuf> {
         }
     }
     Some(PathBuf::from(String::from_utf8(decoded).ok()?))
-}
-
-/// Reads the resources and builds the instance.
-fn instantiate(resources: Option<&str>, expected_guid: Option<&str>) -> Result<Instance, String> {
-    let uri = resources.ok_or("fmi2Instantiate: no resource location was given")?;
-    let dir =
-        uri_to_path(uri).ok_or_else(|| format!("fmi2Instantiate: the resource location {uri} is not a file: URI"))?;
-    let scenario_file = dir.join(SCENARIO_RESOURCE);
-    let scenario = std::fs::read_to_string(&scenario_file)
-        .map_err(|e| format!("fmi2Instantiate: cannot read {}: {e}", scenario_file.display()))?;
-    let friction_file = dir.join(FRICTION_RESOURCE);
-    let friction = std::fs::read_to_string(&friction_file)
-        .map_err(|e| format!("fmi2Instantiate: cannot read {}: {e}", friction_file.display()))?;
-    let friction = friction.trim();
-    let own = guid(&scenario, friction);
-    if expected_guid != Some(own.as_str()) {
-        return Err(format!(
-            "fmi2Instantiate: the GUID {} is not this FMU's {own}: the model description and the resources come from different `rover fmu` runs",
-            expected_guid.unwrap_or("(none)")
-        ));
-    }
-    Instance::new(&scenario, &scenario_file.display().to_string(), friction).map_err(|e| e.to_string())
 }
 
 /// `fmi2GetTypesPlatform`.
@@ -240,22 +102,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
             let functions = unsafe { &*functions };
             (functions.logger, functions.component_environment)
         };
-        let name = CString::new(name.unwrap_or("rover")).unwrap_or_default();
-        let fail = |message: &str| {
-            log_to(logger, environment, &name, ERROR, c"logStatusError", message);
-            std::ptr::null_mut()
-        };
-        if fmu_type != CO_SIMULATION {
-            return fail("fmi2Instantiate: this FMU is for co-simulation only (fmi2CoSimulation)");
-        }
-        match instantiate(resources, guid) {
-            Ok(instance) => {
-                let component =
-                    Component { instance, name, logger, environment, logging_on: logging_on != 0, strings: Vec::new() };
-                Box::into_raw(Box::new(component)).cast::<c_void>()
+        let dir = match resources {
+            _ if fmu_type != CO_SIMULATION => {
+                Err("fmi2Instantiate: this FMU is for co-simulation only (fmi2CoSimulation)".to_owned())
             }
-            Err(message) => fail(&message),
-        }
+            None => Err("fmi2Instantiate: no resource location was given".to_owned()),
+            Some(uri) => uri_to_path(uri)
+                .ok_or_else(|| format!("fmi2Instantiate: the resource location {uri} is not a file: URI")),
+        };
+        let logger = Logger::Fmi2(logger);
+        instantiate(name, logger, environment, logging_on != 0, dir, guid, "fmi2Instantiate")
     }));
     outcome.unwrap_or(std::ptr::null_mut())
 }
@@ -263,10 +119,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `fmi2FreeInstance`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if !c.is_null() {
-        // SAFETY: `c` came from `Box::into_raw` in `fmi2Instantiate` and is freed once.
-        drop(unsafe { Box::from_raw(c.cast::<Component>()) });
-    }
+    // SAFETY: `c` came from fmi2Instantiate and is freed once (the importer's side).
+    unsafe { free(c) };
 }
 
 /// `fmi2SetDebugLogging`: categories are not told apart; errors are always logged.
@@ -334,10 +188,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     with_component(c, "fmi2GetReal", |component| {
         // SAFETY: the importer passes `nvr` value references and room for `nvr` values.
         let (vr, value) = unsafe { (slice(vr, nvr)?, slice_mut(value, nvr)?) };
-        for (r, v) in vr.iter().zip(value) {
-            *v = component.instance.get_real(*r)?;
-        }
-        Ok(OK)
+        read_each(component, vr, value, Instance::get_real)
     })
 }
 
@@ -352,10 +203,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     with_component(c, "fmi2GetInteger", |component| {
         // SAFETY: as fmi2GetReal.
         let (vr, value) = unsafe { (slice(vr, nvr)?, slice_mut(value, nvr)?) };
-        for (r, v) in vr.iter().zip(value) {
-            *v = component.instance.get_integer(*r)?;
-        }
-        Ok(OK)
+        read_each(component, vr, value, |instance, r| instance.get_integer(r))
     })
 }
 
@@ -370,10 +218,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     with_component(c, "fmi2GetBoolean", |_| {
         // SAFETY: as fmi2GetReal.
         let vr = unsafe { slice(vr, nvr)? };
-        match vr.first() {
-            Some(&vr) => Err(FmuError::ValueReference { vr, call: "fmi2GetBoolean" }),
-            None => Ok(OK),
-        }
+        no_variables_of_this_type(vr, "fmi2GetBoolean")
     })
 }
 
@@ -388,15 +233,7 @@ pub unsafe extern "C" fn fmi2GetString(
     with_component(c, "fmi2GetString", |component| {
         // SAFETY: as fmi2GetReal.
         let (vr, value) = unsafe { (slice(vr, nvr)?, slice_mut(value, nvr)?) };
-        component.strings.clear();
-        for r in vr {
-            let s = component.instance.get_string(*r)?;
-            component.strings.push(CString::new(s).unwrap_or_default());
-        }
-        for (v, s) in value.iter_mut().zip(&component.strings) {
-            *v = s.as_ptr();
-        }
-        Ok(OK)
+        read_strings(component, vr, value)
     })
 }
 
@@ -447,10 +284,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     with_component(c, "fmi2SetBoolean", |_| {
         // SAFETY: as fmi2SetReal.
         let vr = unsafe { slice(vr, nvr)? };
-        match vr.first() {
-            Some(&vr) => Err(FmuError::ValueReference { vr, call: "fmi2SetBoolean" }),
-            None => Ok(OK),
-        }
+        no_variables_of_this_type(vr, "fmi2SetBoolean")
     })
 }
 
@@ -491,9 +325,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `fmi2CancelStep`: steps are never asynchronous.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    with_component(c, "fmi2CancelStep", |_| {
-        Err(FmuError::Unsupported("fmi2CancelStep: fmi2DoStep never returns fmi2Pending".into()))
-    })
+    with_component(c, "fmi2CancelStep", |_| Err(not_offered("fmi2CancelStep", "fmi2DoStep never returns fmi2Pending")))
 }
 
 /// `fmi2GetStatus`: nothing is pending.
@@ -539,12 +371,6 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, val
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, _kind: c_int, _value: *mut Fmi2String) -> Fmi2Status {
     with_component(c, "fmi2GetStringStatus", |_| Ok(DISCARD))
-}
-
-fn no_state(call: &'static str) -> FmuError {
-    FmuError::Unsupported(format!(
-        "{call}: this FMU cannot save and restore its state (canGetAndSetFMUstate=\"false\"): its integrator's step history and the weight-transfer solver's warm start would have to be saved too; reset and replay instead"
-    ))
 }
 
 /// `fmi2GetFMUstate`: not supported (see the capability flags).
@@ -609,9 +435,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dv_unknown: *mut f64,
 ) -> Fmi2Status {
     with_component(c, "fmi2GetDirectionalDerivative", |_| {
-        Err(FmuError::Unsupported(
-            "fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative=\"false\")".into(),
-        ))
+        Err(not_offered("fmi2GetDirectionalDerivative", "providesDirectionalDerivative=\"false\""))
     })
 }
 
@@ -625,8 +449,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _value: *const f64,
 ) -> Fmi2Status {
     with_component(c, "fmi2SetRealInputDerivatives", |_| {
-        Err(FmuError::Unsupported(
-            "fmi2SetRealInputDerivatives: the voltages are held over each step (canInterpolateInputs=\"false\")".into(),
+        Err(not_offered(
+            "fmi2SetRealInputDerivatives",
+            "the voltages are held over each step: canInterpolateInputs=\"false\"",
         ))
     })
 }
@@ -641,7 +466,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _value: *mut f64,
 ) -> Fmi2Status {
     with_component(c, "fmi2GetRealOutputDerivatives", |_| {
-        Err(FmuError::Unsupported("fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder=\"0\")".into()))
+        Err(not_offered("fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=\"0\""))
     })
 }
 
@@ -650,31 +475,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_panic_becomes_fmi2_error_and_fails_the_instance() {
-        let scenario = rover_scenarios::builtin("straight-line").unwrap();
-        let toml = rover_scenarios::to_toml(&scenario).unwrap();
-        let component = Component {
-            instance: Instance::new(&toml, "straight-line", "slip").unwrap(),
-            name: CString::new("test").unwrap(),
-            logger: None,
-            environment: std::ptr::null_mut(),
-            logging_on: false,
-            strings: Vec::new(),
-        };
-        let c = Box::into_raw(Box::new(component)).cast::<c_void>();
-        let status = with_component(c, "fmi2Test", |_| panic!("a bug"));
-        assert_eq!(status, ERROR);
-        // SAFETY: `c` is the box made above, freed once here.
-        let component = unsafe { Box::from_raw(c.cast::<Component>()) };
-        assert_eq!(component.instance.phase(), crate::Phase::Error);
-        assert_eq!(with_component(std::ptr::null_mut(), "fmi2Test", |_| Ok(OK)), ERROR, "a null instance");
-    }
-
-    #[test]
     fn resource_uris_become_paths() {
         assert_eq!(uri_to_path("file:///tmp/a%20b/resources/"), Some(PathBuf::from("/tmp/a b/resources/")));
         assert_eq!(uri_to_path("file://localhost/tmp/x"), Some(PathBuf::from("/tmp/x")));
         assert_eq!(uri_to_path("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
+        assert_eq!(uri_to_path("file:///tmp/trailing%2"), Some(PathBuf::from("/tmp/trailing%2")));
         assert_eq!(uri_to_path("http://example.invalid/x"), None);
     }
 }
