@@ -40,6 +40,7 @@ mod soil_config;
 pub mod sweep;
 mod sweep_config;
 mod terrain_config;
+mod timeseries_csv;
 mod tyre_config;
 mod tyres;
 

@@ -54,6 +54,12 @@ impl AtomicFile {
         Ok(Self { target: target.to_path_buf(), writer: BufWriter::with_capacity(WRITE_BUFFER, file) })
     }
 
+    /// The file it becomes.
+    #[must_use]
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
     /// The buffered writer.
     pub fn writer(&mut self) -> &mut BufWriter<NamedTempFile> {
         &mut self.writer
@@ -110,31 +116,7 @@ pub fn finished_run(path: &Path) -> Option<RunSummary> {
     serde_json::from_str(&text).ok()
 }
 
-/// Writes one CSV row per control instant.
-#[derive(Debug)]
-pub struct TimeseriesWriter {
-    file: AtomicFile,
-    line: String,
-    sinkage: bool,
-}
-
-impl TimeseriesWriter {
-    /// Starts `path` (not visible under that name until [`TimeseriesWriter::finish`]).
-    ///
-    /// # Errors
-    /// [`ScenarioError::Io`].
-    pub fn create(path: &Path) -> Result<Self, ScenarioError> {
-        Ok(Self { file: AtomicFile::create(path)?, line: String::with_capacity(1024), sinkage: false })
-    }
-
-    /// Completes the file.
-    ///
-    /// # Errors
-    /// [`ScenarioError::Io`].
-    pub fn finish(self) -> Result<(), ScenarioError> {
-        self.file.commit()
-    }
-}
+pub use crate::timeseries_csv::TimeseriesWriter;
 
 /// The CSV header of rows laid out as `layout`.
 #[must_use]
@@ -296,27 +278,6 @@ fn ends_halfway(text: &str, (t, q): (u64, i32)) -> bool {
         last += 1;
     }
     last == q && (digits == t / 2 || digits == t / 2 + 1)
-}
-
-impl RunObserver for TimeseriesWriter {
-    fn start(&mut self, layout: &RowLayout) -> Result<(), ScenarioError> {
-        self.sinkage = layout.sinkage;
-        let header = timeseries_header(layout);
-        writeln!(self.file.writer(), "{header}").map_err(|e| io_error(&self.file.target, e))
-    }
-
-    fn record(&mut self, s: &Snapshot) -> Result<(), ScenarioError> {
-        let line = &mut self.line;
-        line.clear();
-        for_each_value(s, self.sinkage, |index, value| {
-            if index > 0 {
-                line.push(',');
-            }
-            push_number(line, value);
-        });
-        line.push('\n');
-        self.file.writer.write_all(line.as_bytes()).map_err(|e| io_error(&self.file.target, e))
-    }
 }
 
 /// Calls `f` with each value of `s`'s row of `timeseries.csv` and its column's index, in the
