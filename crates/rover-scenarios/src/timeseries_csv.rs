@@ -186,7 +186,7 @@ mod tests {
 
     fn snapshot(n: usize) -> Snapshot {
         // Numbers of every size and sign, and the halfway ties `push_number` special-cases.
-        let x = (n as f64 + 0.1) * if n % 2 == 0 { 1e-7 } else { -3.3e5 };
+        let x = (n as f64 + 0.1) * if n.is_multiple_of(2) { 1e-7 } else { -3.3e5 };
         let wheel = WheelSnapshot { voltage: x, current: 1.0 / (n as f64 + 1.0), omega: -0.0, ..Default::default() };
         Snapshot {
             t: n as f64 * 0.01,
