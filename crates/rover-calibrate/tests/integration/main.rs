@@ -1,0 +1,6 @@
+//! The calibration crate's integration tests, one module per topic (docs/testing.md).
+
+mod common;
+mod fit_problems;
+mod wheel_table;
+mod wheel_table_input;
