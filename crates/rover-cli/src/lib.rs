@@ -3,6 +3,8 @@
 //! The binary is [`main_with`] on an empty registry; a lab's own binary passes its
 //! [`Registry`] of tyre models and controllers, which its scenario files then name.
 
+mod calibrate_cmd;
+mod calibrate_log;
 mod curve_command;
 mod soil_cmd;
 mod study_cmd;
@@ -116,6 +118,12 @@ enum Command {
         #[arg(long, default_value = "csv", value_parser = format_choice)]
         format: Format,
     },
+    /// Fit parameters to measurements: a tyre model to a single-wheel table
+    /// (--wheel-table), or scenario fields to a drive log (--log); write DIR/estimates.json
+    /// (estimates, standard errors, 95 % intervals, correlations, AIC, BIC), the fitted
+    /// model, plots and report.html (docs/calibration.md).
+    #[command(after_help = calibrate_cmd::AFTER_HELP)]
+    Calibrate(calibrate_cmd::CalibrateArgs),
     /// Print (CSV), compare or plot the friction curves of the tyre models.
     Tyre(tyre_cmd::TyreArgs),
     /// Print (CSV) or plot the sinkage, drawbar pull, lateral force and torque of one rigid
@@ -378,6 +386,7 @@ fn run_paper(out: &std::path::Path, quiet: bool, quick: bool, force: bool, resum
 
 fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
     match command {
+        Command::Calibrate(args) => Ok(calibrate_cmd::main(&args)),
         Command::Tyre(args) => Ok(tyre_cmd::main(args)),
         Command::Soil(args) => Ok(soil_cmd::main(args)),
         Command::Compare { scenario, friction, tyre, out, force, quiet } => {

@@ -15,6 +15,7 @@
 //! # Ok::<(), rover_report::ReportError>(())
 //! ```
 
+pub mod calibration;
 mod compare;
 pub mod curves;
 mod error;

@@ -1,0 +1,179 @@
+//! `rover calibrate`: tyre models fitted to single-wheel tables and scenario fields to drive
+//! logs, their files, and bad input refused with exit code 2 and nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const CMU: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/soil/cmu-k10mini-smooth-beta0.csv");
+
+fn rover(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rover")).args(args).output().expect("the rover binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rover-calibrate-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A straight-ahead table from a linear tyre of slope 12 saturating at 0.55, with a small
+/// deterministic wiggle so that the residual variance is not zero.
+fn linear_table(dir: &Path) -> PathBuf {
+    let mut text = String::from("# synthetic\nslip,skid_angle_deg,load_n,drawbar_pull_n\n");
+    for k in 0..40 {
+        let s = -0.6 + 0.03 * f64::from(k);
+        let wiggle = 0.004 * (f64::from(k) * 1.7).sin();
+        text += &format!("{s},0,20,{}\n", 20.0 * ((12.0 * s).clamp(-0.55, 0.55) + wiggle));
+    }
+    let path = dir.join("linear.csv");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_wheel_table_fit_writes_estimates_the_fitted_tyre_plots_and_a_page() {
+    // The data are a linear tyre's: the fit must give its slope and saturation back inside
+    // the intervals it reports, and every promised file.
+    let dir = temp_dir("single");
+    let table = linear_table(&dir);
+    let out = dir.join("out");
+    let args = ["calibrate", "--wheel-table", table.to_str().unwrap(), "--radius", "0.058", "--width", "0.05"];
+    let result = rover(&[&args[..], &["--model", "linear", "--out", out.to_str().unwrap()]].concat());
+    assert!(result.status.success(), "{}", stderr(&result));
+    let estimates = json(&out.join("estimates.json"));
+    assert_eq!(estimates["converged"], true);
+    assert_eq!(estimates["n"], 40);
+    for (name, truth) in [("slope", 12.0), ("mu_max", 0.55)] {
+        let e = &estimates["parameters"][name];
+        let (low, high) = (e["low95"].as_f64().unwrap(), e["high95"].as_f64().unwrap());
+        assert!(low <= truth && truth <= high, "{name}: {truth} not in [{low}, {high}]");
+        assert!(e["std_error"].as_f64().unwrap() > 0.0);
+    }
+    assert_eq!(estimates["correlation"][0][0], 1.0);
+    let tyre = std::fs::read_to_string(out.join("fitted_tyre.toml")).unwrap();
+    assert!(tyre.contains("model = \"linear\""), "{tyre}");
+    for file in ["report.html", "figures/calibration_fit.png", "figures/calibration_residuals.svg"] {
+        assert!(out.join(file).metadata().unwrap().len() > 0, "{file}");
+    }
+    // A second run into the same folder is refused without --force, and writes nothing.
+    let again = rover(&[&args[..], &["--model", "linear", "--out", out.to_str().unwrap()]].concat());
+    assert_eq!(again.status.code(), Some(2), "{}", stderr(&again));
+    assert!(stderr(&again).contains("--force"));
+}
+
+#[test]
+fn compare_ranks_models_on_the_measured_cmu_table() {
+    // The public CMU single-wheel data (docs/validation.md): the soil's drawbar pull is
+    // far from odd in slip (-1.9 locked, +0.06 at s = 0.9), which no tyre curve is; the
+    // ranking reports the fits as they are, sorted by AIC, with BIC and held-out ranks.
+    let dir = temp_dir("compare");
+    let out = dir.join("out");
+    let result = rover(&[
+        "calibrate",
+        "--wheel-table",
+        CMU,
+        "--radius",
+        "0.058",
+        "--width",
+        "0.05",
+        "--compare",
+        "linear,burckhardt,kiencke",
+        "--holdout-fraction",
+        "0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    let ranking = json(&out.join("ranking.json"));
+    let models = ranking["models"].as_array().unwrap();
+    assert_eq!(models.len(), 3);
+    let aics: Vec<f64> = models.iter().map(|m| m["aic"].as_f64().unwrap()).collect();
+    assert!(aics.windows(2).all(|w| w[0] <= w[1]), "{aics:?}");
+    assert_eq!(models[0]["rank_aic"], 1);
+    for m in models {
+        assert!(m["holdout_rmse"].as_f64().unwrap() > 0.0);
+        let name = m["model"].as_str().unwrap();
+        let estimates = json(&out.join(name).join("estimates.json"));
+        assert_eq!(estimates["tests_fitted"], 22, "27 tests, 5 held out");
+        // No tyre curve fits this soil within the noise of repeated trials (about 0.02).
+        assert!(estimates["residual_sd"].as_f64().unwrap() > 0.2);
+    }
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(page.contains("<h2>Ranking</h2>") && page.contains("kiencke"));
+}
+
+#[test]
+fn bad_wheel_tables_and_options_exit_2_and_write_nothing() {
+    // Every refusal names what is wrong (file, line and column, or the option) and leaves
+    // no output folder behind.
+    let dir = temp_dir("bad");
+    let missing = dir.join("missing.csv");
+    std::fs::write(&missing, "slip,load_n\n0.1,20\n").unwrap();
+    let nan = dir.join("nan.csv");
+    std::fs::write(&nan, "slip,load_n,drawbar_pull_n\n0.1,20,1\n0.2,20,nan\n").unwrap();
+    let good = linear_table(&dir);
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    let base = |table: &Path| -> Vec<String> {
+        ["calibrate", "--wheel-table", table.to_str().unwrap(), "--radius", "0.058", "--width", "0.05", "--out", o]
+            .map(String::from)
+            .to_vec()
+    };
+    let cases: Vec<(Vec<String>, String)> = vec![
+        (
+            [base(&missing), vec!["--model".into(), "linear".into()]].concat(),
+            format!("{}: missing required column `drawbar_pull_n`", missing.display()),
+        ),
+        (
+            [base(&nan), vec!["--model".into(), "linear".into()]].concat(),
+            format!("{}: line 3, column `drawbar_pull_n`: must be a finite number, got `nan`", nan.display()),
+        ),
+        ([base(&good), vec!["--model".into(), "nope".into()]].concat(), "unknown tyre model `nope`".into()),
+        (
+            [base(&good), ["--model", "pacejka-paper", "--free", "c=1.5:2.5"].map(String::from).to_vec()].concat(),
+            "--free c: the bound 2.5 is outside the valid range".into(),
+        ),
+        (
+            [base(&good), ["--model", "linear", "--free", "slope=3"].map(String::from).to_vec()].concat(),
+            "--free: give KEY=LOW:HIGH".into(),
+        ),
+        (
+            [base(&good), ["--model", "linear", "--holdout-fraction", "0.95"].map(String::from).to_vec()].concat(),
+            "--holdout-fraction: must lie in [0, 0.9]".into(),
+        ),
+        (
+            [
+                "calibrate",
+                "--wheel-table",
+                good.to_str().unwrap(),
+                "--radius",
+                "-1",
+                "--width",
+                "0.05",
+                "--model",
+                "linear",
+                "--out",
+                o,
+            ]
+            .map(String::from)
+            .to_vec(),
+            "--radius: must be finite and greater than 0, got -1".into(),
+        ),
+    ];
+    for (args, expected) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let result = rover(&args);
+        assert_eq!(result.status.code(), Some(2), "{args:?}: {}", stderr(&result));
+        assert!(stderr(&result).contains(&expected), "{args:?}: {}", stderr(&result));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
