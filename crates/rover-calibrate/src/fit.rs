@@ -6,7 +6,7 @@
 //! - **Bounds.** Each parameter is `theta = low + (high - low) (1 + sin z) / 2` of a free
 //!   `z` (the sine map of MINUIT, James and Roos 1975): every `z` is a valid parameter, so
 //!   the unconstrained optimiser never leaves the box.
-//! - **Jacobian.** Central differences in `z`, step [`Z_STEP`]; its columns in parallel
+//! - **Jacobian.** Central differences in `z`, step [`Z_STEP`] or twice [`FitOptions::step`]; its columns in parallel
 //!   (rayon) when [`FitOptions::parallel`], for residuals that cost a simulation each. A
 //!   point the model refuses (two parameters valid alone but not together) gets the
 //!   one-sided difference from the other side, and the optimiser a residual of
@@ -16,7 +16,7 @@
 //!   box, from the seed: deterministic. The start with the smallest RSS wins.
 //! - **Uncertainty** (Bates and Watts 1988, section 2.3): `J` the Jacobian of the residuals
 //!   in the original parameters at the optimum (central differences, step
-//!   [`THETA_STEP`] of the bound width, one-sided at a bound), `s^2 = RSS / (n - p)`,
+//!   [`FitOptions::step`] of the bound width, one-sided at a bound), `s^2 = RSS / (n - p)`,
 //!   `Cov = s^2 (J^T J)^-1`, standard errors its diagonal's roots, correlation
 //!   `Cov_ij / (se_i se_j)`, and 95 % intervals `estimate +- t_{0.975, n-p} se`. This is the
 //!   delta method through the sine map (`J_theta = J_z diag(dz/dtheta)`), computed directly
@@ -99,11 +99,15 @@ pub struct FitOptions {
     pub tolerance: f64,
     /// Jacobian columns in parallel (expensive residuals); otherwise the starts run in parallel.
     pub parallel_jacobian: bool,
+    /// Finite-difference step as a fraction of each bound width: [`THETA_STEP`] for
+    /// residuals computed to rounding error; larger (1e-3) for residuals from an adaptive
+    /// integrator, whose error control makes them noisy at the level of its tolerance.
+    pub step: f64,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
-        Self { starts: 8, seed: 1, patience: 100, tolerance: 1e-10, parallel_jacobian: false }
+        Self { starts: 8, seed: 1, patience: 100, tolerance: 1e-10, parallel_jacobian: false, step: THETA_STEP }
     }
 }
 
@@ -196,6 +200,8 @@ struct Problem<'a, R: Residuals> {
     parameters: &'a [Parameter],
     z: DVector<f64>,
     parallel: bool,
+    /// Central-difference step in `z`.
+    z_step: f64,
     evaluations: &'a AtomicUsize,
     jacobians: AtomicUsize,
 }
@@ -235,19 +241,28 @@ impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
     fn jacobian(&self) -> Option<DMatrix<f64>> {
         self.jacobians.fetch_add(1, Ordering::Relaxed);
         let z = self.z.as_slice();
-        let column = |j: usize| -> Vec<f64> {
-            let shifted = |h: f64| {
-                let mut moved = z.to_vec();
-                moved[j] += h;
-                self.at(&moved)
-            };
-            derivative(shifted(Z_STEP), shifted(-Z_STEP), || self.at(z), Z_STEP, self.model.len())
+        let n = self.model.len();
+        let shifted = |task: usize| {
+            let (j, h) = (task / 2, if task.is_multiple_of(2) { self.z_step } else { -self.z_step });
+            let mut moved = z.to_vec();
+            moved[j] += h;
+            self.at(&moved)
         };
-        let columns: Vec<Vec<f64>> = if self.parallel {
-            (0..z.len()).into_par_iter().map(column).collect()
+        // The 2p shifted evaluations, each a task of its own so that two cores share
+        // them evenly (a simulation each, for a drive log).
+        let mut points: Vec<Option<Vec<f64>>> = if self.parallel {
+            (0..2 * z.len()).into_par_iter().map(shifted).collect()
         } else {
-            (0..z.len()).map(column).collect()
+            (0..2 * z.len()).map(shifted).collect()
         };
+        let centre = std::cell::OnceCell::new();
+        let columns: Vec<Vec<f64>> = (0..z.len())
+            .map(|j| {
+                let minus = points[2 * j + 1].take();
+                let plus = points[2 * j].take();
+                derivative(plus, minus, || centre.get_or_init(|| self.at(z)).clone(), self.z_step, n)
+            })
+            .collect();
         Some(DMatrix::from_fn(self.model.len(), z.len(), |i, j| columns[j][i]))
     }
 }
@@ -285,7 +300,6 @@ pub fn fit<R: Residuals>(model: &R, parameters: &[Parameter], options: &FitOptio
     assert!(parameters.iter().all(|p| p.low.is_finite() && p.high.is_finite() && p.low < p.high));
     assert!(options.starts >= 1);
     let p = parameters.len();
-    let n = model.len();
     let initial_points = starting_points(parameters, options);
     let evaluations = AtomicUsize::new(0);
     let run_start = |initial: &Vec<f64>| -> (Start, usize) {
@@ -295,6 +309,8 @@ pub fn fit<R: Residuals>(model: &R, parameters: &[Parameter], options: &FitOptio
             parameters,
             z,
             parallel: options.parallel_jacobian,
+            // dtheta = (width / 2) cos(z) dz: the z step that moves theta by `step` widths mid-box.
+            z_step: (2.0 * options.step).max(Z_STEP),
             evaluations: &evaluations,
             jacobians: AtomicUsize::new(0),
         };
@@ -328,7 +344,7 @@ pub fn fit<R: Residuals>(model: &R, parameters: &[Parameter], options: &FitOptio
         .map_or(0, |(i, _)| i);
     let (best_start, iterations) = outcomes[best].clone();
     let starts: Vec<Start> = outcomes.into_iter().map(|(s, _)| s).collect();
-    summarise(model, parameters, best_start, iterations, starts, evaluations.load(Ordering::Relaxed), n)
+    summarise(model, parameters, best_start, iterations, starts, evaluations.load(Ordering::Relaxed), options.step)
 }
 
 /// Start 0 the initial values (if all are given), then Latin-hypercube points over the box.
@@ -360,9 +376,10 @@ fn summarise<R: Residuals>(
     iterations: usize,
     starts: Vec<Start>,
     evaluations: usize,
-    n: usize,
+    step: f64,
 ) -> Fit {
     let p = parameters.len();
+    let n = model.len();
     let theta = best.end.clone();
     let mut residuals = vec![0.0; n];
     let feasible = model.evaluate(&theta, &mut residuals).is_ok();
@@ -375,7 +392,7 @@ fn summarise<R: Residuals>(
             describe(parameters, &theta)
         ));
     }
-    let jacobian = theta_jacobian(model, parameters, &theta, n);
+    let jacobian = theta_jacobian(model, parameters, &theta, n, step);
     let dof = n.saturating_sub(p);
     let s2 = (dof > 0).then(|| rss / dof as f64);
     let covariance: Option<DMatrix<f64>> = s2.and_then(|s2| {
@@ -451,7 +468,13 @@ pub fn describe(parameters: &[Parameter], values: &[f64]) -> String {
 
 /// The Jacobian of the residuals in `theta`, central differences of step
 /// [`THETA_STEP`] times the bound width, one-sided where a side leaves the box.
-fn theta_jacobian<R: Residuals>(model: &R, parameters: &[Parameter], theta: &[f64], n: usize) -> DMatrix<f64> {
+fn theta_jacobian<R: Residuals>(
+    model: &R,
+    parameters: &[Parameter],
+    theta: &[f64],
+    n: usize,
+    step: f64,
+) -> DMatrix<f64> {
     let at = |t: &[f64]| -> Option<Vec<f64>> {
         let mut out = vec![0.0; n];
         model.evaluate(t, &mut out).ok()?;
@@ -459,7 +482,7 @@ fn theta_jacobian<R: Residuals>(model: &R, parameters: &[Parameter], theta: &[f6
     };
     let column = |j: usize| -> Vec<f64> {
         let q = &parameters[j];
-        let h = THETA_STEP * q.width();
+        let h = step * q.width();
         let shifted = |d: f64| {
             let value = theta[j] + d;
             if value < q.low || value > q.high {

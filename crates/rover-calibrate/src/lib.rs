@@ -21,12 +21,14 @@
 //! ```
 
 mod csv;
+pub mod drive_log;
 mod error;
 pub mod fit;
 pub mod stats;
 pub mod tyre_fit;
 pub mod wheel_table;
 
+pub use drive_log::{DriveLog, LogFit, LogProblem, fit_log};
 pub use error::CalibrateError;
 pub use fit::{Estimate, Fit, FitOptions, Parameter, Residuals, fit};
 pub use tyre_fit::{RankedModel, TyreFit, TyreFitSpec, fit_tyre, rank};

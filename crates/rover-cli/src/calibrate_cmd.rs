@@ -31,7 +31,7 @@ Exit codes:
        converged: false with its last values";
 
 /// Exit code: written, but a fit did not converge.
-const NOT_CONVERGED: u8 = 3;
+pub(crate) const NOT_CONVERGED: u8 = 3;
 
 /// Options of `rover calibrate`.
 #[derive(Debug, Clone, Args)]
@@ -41,10 +41,10 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "FILE", conflicts_with = "log", required_unless_present = "log")]
     pub wheel_table: Option<PathBuf>,
     /// The tested wheel's radius (m), > 0 (recorded with the fit; tyre curves do not read it).
-    #[arg(long, value_name = "M", requires = "wheel_table", allow_hyphen_values = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub radius: Option<f64>,
     /// The tested wheel's width (m), > 0 (recorded likewise).
-    #[arg(long, value_name = "M", requires = "wheel_table", allow_hyphen_values = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub width: Option<f64>,
     /// The tyre model to fit (`rover tyre --list`).
     #[arg(long, value_name = "NAME", conflicts_with = "compare")]
@@ -62,10 +62,10 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
     /// The rover of a drive log: a built-in scenario or a TOML file.
-    #[arg(long, value_name = "NAME_OR_TOML", requires = "log")]
+    #[arg(long, value_name = "NAME_OR_TOML")]
     pub scenario: Option<String>,
     /// Friction model of a drive log's simulation: slip, torque or soil.
-    #[arg(long, default_value = "slip", requires = "log")]
+    #[arg(long, default_value = "slip")]
     pub friction: String,
     /// A parameter to fit with its bounds, KEY=LOW:HIGH (repeatable): a tyre parameter's
     /// key for --wheel-table, a scenario key path for --log (`rover.wheels[*].tyre.mu_max`).
@@ -81,9 +81,9 @@ pub struct CalibrateArgs {
     /// Seed of the multi-start's Latin hypercube (and of --holdout-fraction's split).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Number of starts (at least 1).
-    #[arg(long, default_value_t = 8)]
-    pub starts: usize,
+    /// Number of starts (at least 1): default 8 for --wheel-table, 2 for --log.
+    #[arg(long)]
+    pub starts: Option<usize>,
     /// Output directory.
     #[arg(long, default_value = "out/calibrate")]
     pub out: PathBuf,
@@ -107,7 +107,7 @@ pub fn main(args: &CalibrateArgs) -> ExitCode {
     }
 }
 
-fn invalid(what: &str, message: impl Into<String>) -> CalibrateError {
+pub(crate) fn invalid(what: &str, message: impl Into<String>) -> CalibrateError {
     CalibrateError::Invalid { what: what.into(), message: message.into() }
 }
 
@@ -134,10 +134,11 @@ pub(crate) fn parse_pair(option: &str, text: &str) -> Result<(String, f64), Cali
 
 /// The fit options from the arguments.
 pub(crate) fn options(args: &CalibrateArgs) -> Result<FitOptions, CalibrateError> {
-    if args.starts == 0 {
+    let starts = args.starts.unwrap_or(8);
+    if starts == 0 {
         return Err(invalid("--starts", "must be at least 1, got 0"));
     }
-    Ok(FitOptions { starts: args.starts, seed: args.seed, ..FitOptions::default() })
+    Ok(FitOptions { starts, seed: args.seed, ..FitOptions::default() })
 }
 
 /// Refuses an output directory that already holds results, unless `--force`.
@@ -199,6 +200,9 @@ fn wheel_table(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
     let width = positive("--width", args.width)?;
     if !args.sigma.is_empty() {
         return Err(invalid("--sigma", "applies to --log only"));
+    }
+    if args.scenario.is_some() {
+        return Err(invalid("--scenario", "applies to --log only"));
     }
     let models: Vec<String> = match (&args.model, &args.compare) {
         (Some(m), None) => vec![m.trim().to_string()],

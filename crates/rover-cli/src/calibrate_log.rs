@@ -2,10 +2,15 @@
 
 use std::process::ExitCode;
 
-use rover_calibrate::{CalibrateError, Estimate, Fit};
+use rover_calibrate::{CalibrateError, DriveLog, Estimate, Fit, FitOptions, fit_log};
+use rover_scenarios::FrictionKind;
+use rover_scenarios::monte_carlo::ScenarioFields;
+use rover_scenarios::output::{write_json, write_text};
 use serde::Serialize;
 
-use crate::calibrate_cmd::CalibrateArgs;
+use crate::calibrate_cmd::{
+    CalibrateArgs, check_out, invalid, options, parse_free, parse_pair, report_error, write_error,
+};
 
 /// A fit as `estimates.json` writes it: the estimates keyed by name (with `parameter_order`
 /// giving the rows and columns of `correlation`).
@@ -54,6 +59,122 @@ impl<'a> FitOut<'a> {
     }
 }
 
-pub(crate) fn main(_args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
-    Err(CalibrateError::Invalid { what: "--log".into(), message: "drive logs are not calibrated yet".into() })
+/// `estimates.json` of a drive log.
+#[derive(Debug, Serialize)]
+struct LogEstimates<'a> {
+    kind: &'static str,
+    data: &'a str,
+    scenario: &'a str,
+    friction: &'a str,
+    logged_rows: usize,
+    #[serde(flatten)]
+    fit: FitOut<'a>,
+    channels: &'a [rover_calibrate::drive_log::ChannelFit],
+    /// Why the replay at the estimates stopped early, if it did.
+    replay_failure: Option<&'a str>,
+    seed: u64,
+}
+
+pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
+    let path = args.log.as_deref().ok_or_else(|| invalid("--log", "give --log FILE"))?;
+    let argument = args.scenario.as_deref().ok_or_else(|| invalid("--scenario", "required with --log"))?;
+    for (option, given) in [
+        ("--model", args.model.is_some()),
+        ("--compare", args.compare.is_some()),
+        ("--fix", !args.fix.is_empty()),
+        ("--holdout", args.holdout.is_some() || args.holdout_fraction.is_some()),
+        ("--radius", args.radius.is_some() || args.width.is_some()),
+    ] {
+        if given {
+            return Err(invalid(option, "applies to --wheel-table only"));
+        }
+    }
+    let kind = FrictionKind::from_name(&args.friction)
+        .ok_or_else(|| invalid("--friction", format!("give slip, torque or soil, got `{}`", args.friction)))?;
+    if args.free.is_empty() {
+        return Err(invalid("--free", "give at least one PATH=LOW:HIGH to fit"));
+    }
+    let scenario = rover_scenarios::load(argument)?;
+    let mut fields = ScenarioFields::new(&scenario, kind)?;
+    let mut bounds = Vec::new();
+    for text in &args.free {
+        let (label, low, high) = parse_free(text)?;
+        let at = format!("--free {label}");
+        let index = fields.add(&label).map_err(|message| invalid(&at, message))?;
+        let current = fields.value(index).unwrap_or(0.5 * (low + high));
+        for bound in [low, high] {
+            if let Err(error) = fields.check(index, bound) {
+                let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
+                return Err(invalid(
+                    &at,
+                    format!(
+                        "the bound {bound} is outside the valid range of {label} (about [{valid_low}, {valid_high}] with the scenario's other values): {error}"
+                    ),
+                ));
+            }
+        }
+        bounds.push((low, high));
+    }
+    let wheels =
+        fields.build(&bounds.iter().map(|b| 0.5 * (b.0 + b.1)).collect::<Vec<_>>())?.1.simulation.rover().wheel_count();
+    let mut log = DriveLog::read(path, wheels, kind == FrictionKind::Soil)?;
+    for text in &args.sigma {
+        let (name, sigma) = parse_pair("--sigma", text)?;
+        if sigma <= 0.0 {
+            return Err(invalid(&format!("--sigma {name}"), format!("must be greater than 0, got {sigma}")));
+        }
+        let channel = log.channels.iter_mut().find(|c| c.name == name).ok_or_else(|| {
+            invalid(&format!("--sigma {name}"), format!("{} has no channel `{name}`", path.display()))
+        })?;
+        channel.sigma = sigma;
+        channel.sigma_given = true;
+    }
+    let options = FitOptions { starts: args.starts.unwrap_or(2), ..options(args)? };
+    check_out(args)?;
+    let started = std::time::Instant::now();
+    let fitted = fit_log(&fields, &log, kind, &bounds, &options)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    std::fs::create_dir_all(&args.out).map_err(|e| write_error(&args.out, e))?;
+    let data = path.display().to_string();
+    let estimates = LogEstimates {
+        kind: "drive-log",
+        data: &data,
+        scenario: argument,
+        friction: kind.name(),
+        logged_rows: log.times.len(),
+        fit: FitOut::new(&fitted.fit),
+        channels: &fitted.channels,
+        replay_failure: fitted.simulated.failure.as_deref(),
+        seed: args.seed,
+    };
+    write_json(&args.out.join("estimates.json"), &estimates)?;
+    let mut text = format!(
+        "# {} with {} fitted to {data} by `rover calibrate` (docs/calibration.md); runs with `rover run`.\n",
+        argument,
+        fields.labels().join(", ")
+    );
+    text += &rover_scenarios::to_commented_toml(&fitted.scenario)?;
+    write_text(&args.out.join("fitted_scenario.toml"), &text)?;
+    rover_report::calibration::write_log_page(&args.out, &fitted).map_err(|e| report_error(&args.out, &e))?;
+    for w in &fitted.fit.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(failure) = &fitted.simulated.failure {
+        eprintln!("warning: the replay at the estimates stopped early: {failure}");
+    }
+    if !args.quiet {
+        for e in &fitted.fit.parameters {
+            match e.std_error {
+                Some(se) => println!("{} = {} +- {se:.3e}", e.name, e.estimate),
+                None => println!("{} = {}", e.name, e.estimate),
+            }
+        }
+        println!(
+            "RSS {:.4e} over {} residuals; wrote {} ({elapsed:.2} s fitting)",
+            fitted.fit.rss,
+            fitted.fit.n,
+            args.out.join("report.html").display()
+        );
+    }
+    Ok(if fitted.fit.converged { ExitCode::SUCCESS } else { ExitCode::from(super::calibrate_cmd::NOT_CONVERGED) })
 }

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use rover_calibrate::{Fit, RankedModel, TyreFit, WheelTable, tyre_fit::predict};
+use rover_calibrate::{Fit, LogFit, RankedModel, TyreFit, WheelTable, tyre_fit::predict};
 use rover_plot::{Figure, Panel, Series, palette};
 
 use crate::html::{escape, figure, number, page_head};
@@ -206,4 +206,80 @@ fn residuals(table: &WheelTable, fits: &[TyreFit]) -> Figure {
         figure = figure.panel(panel);
     }
     figure
+}
+
+/// Writes `dir/report.html` and `dir/figures/calibration_{channels,residuals}.{png,svg}` for
+/// scenario fields fitted to a drive log.
+///
+/// # Errors
+/// Plot and I/O errors.
+pub fn write_log_page(dir: &Path, fitted: &LogFit) -> Result<(), ReportError> {
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir).map_err(|e| io(&figures_dir, e))?;
+    let log = &fitted.log;
+    let grid = |title: &str| {
+        let count = log.channels.len();
+        let rows = count.div_ceil(3).max(1);
+        let cols = count.clamp(1, 3);
+        Figure::new(420 * cols as u32, 320 * rows as u32).grid(rows, cols).title(title)
+    };
+    let mut channels = grid("Measured channels and the simulation at the estimates");
+    let mut residual = grid("Residuals, measured minus simulated");
+    for (k, (c, sim)) in log.channels.iter().zip(&fitted.simulated.values).enumerate() {
+        let times: Vec<f64> = c.values.iter().map(|&(row, _)| log.times[row]).collect();
+        let measured: Vec<f64> = c.values.iter().map(|v| v.1).collect();
+        let simulated: Vec<f64> = c.values.iter().map(|&(row, _)| sim[row]).collect();
+        let r: Vec<f64> = measured.iter().zip(&simulated).map(|(m, s)| m - s).collect();
+        channels = channels.panel(
+            Panel::new()
+                .title(c.name.clone())
+                .x_label("t (s)")
+                .y_label(c.name.clone())
+                .series(Series::scatter("measured", times.clone(), measured).color(rover_plot::Rgb::GREY))
+                .series(Series::line("simulated", times.clone(), simulated).color(palette(k))),
+        );
+        residual = residual.panel(
+            Panel::new()
+                .title(format!("{} (sigma {})", c.name, sci(c.sigma)))
+                .x_label("t (s)")
+                .y_label("residual")
+                .series(Series::scatter("residual", times, r).color(palette(k))),
+        );
+    }
+    let list = [
+        ("calibration_channels", "Each measured channel against the simulation at the estimates".to_string(), channels),
+        ("calibration_residuals", "Residuals of each channel against time".to_string(), residual),
+    ];
+    let entries = save_figures(&figures_dir, &list)?;
+    let mut html = page_head("Calibration: scenario fields from a drive log");
+    let _ = writeln!(
+        html,
+        "<h1>Calibration from a drive log</h1>\n<p>Data: <code>{}</code>, {} rows; the logged voltages replayed (zero-order hold) through the scenario's simulation. Method: bounded Levenberg-Marquardt from a Latin-hypercube multi-start; standard errors from <i>s</i><sup>2</sup> (<i>J</i><sup>T</sup><i>J</i>)<sup>-1</sup>, 95 % intervals with Student's t (docs/calibration.md). The fitted scenario is <a href=\"fitted_scenario.toml\">fitted_scenario.toml</a>.</p>",
+        escape(&log.file),
+        log.times.len()
+    );
+    estimates_table(&mut html, &fitted.fit);
+    html.push_str(
+        "<table><tr><th>channel</th><th>values</th><th>sigma</th><th>sigma from</th><th>RMS residual</th></tr>\n",
+    );
+    for c in &fitted.channels {
+        let _ = writeln!(
+            html,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&c.name),
+            c.n,
+            sci(c.sigma),
+            if c.sigma_given { "--sigma" } else { "the residuals" },
+            sci(c.rms_residual)
+        );
+    }
+    html.push_str("</table>\n");
+    if let Some(failure) = &fitted.simulated.failure {
+        let _ = writeln!(html, "<p><b>warning:</b> the replay at the estimates stopped early: {}</p>", escape(failure));
+    }
+    for entry in &entries {
+        figure(&mut html, entry);
+    }
+    html.push_str("</body></html>\n");
+    write_atomic(&dir.join("report.html"), html.as_bytes())
 }

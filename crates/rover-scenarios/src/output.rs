@@ -322,7 +322,7 @@ impl RunObserver for TimeseriesWriter {
 /// Calls `f` with each value of `s`'s row of `timeseries.csv` and its column's index, in the
 /// order of [`timeseries_header`]: the one definition of a row, for the file and for
 /// [`TimeseriesColumns`].
-pub(crate) fn for_each_value(s: &Snapshot, sinkage: bool, mut f: impl FnMut(usize, f64)) {
+pub fn for_each_value(s: &Snapshot, sinkage: bool, mut f: impl FnMut(usize, f64)) {
     let body = std::iter::once(s.t).chain(s.eta.iter().copied()).chain(s.nu.iter().copied());
     let wheels = s.wheels.iter().flat_map(|w| {
         let c = &w.contact;

@@ -177,3 +177,113 @@ fn bad_wheel_tables_and_options_exit_2_and_write_nothing() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
+
+const LOG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/calibration/straight-line-log.csv");
+const FREE: [&str; 6] = [
+    "--free",
+    "rover.mass=1.5:4",
+    "--free",
+    "rover.wheels[*].tyre.mu_max=0.3:1.5",
+    "--free",
+    "rover.wheels[*].motor.viscous_friction=0.001:0.05",
+];
+
+#[test]
+fn a_drive_log_fit_writes_a_scenario_that_rover_run_runs() {
+    // The committed log was made by the simulator with mass 2.6 kg, mu_max 0.7 and motor
+    // friction 0.012 (scripts/make-calibration-log.py): the fit must land near them, and
+    // the fitted scenario, with the estimates in it, must run as it is.
+    let dir = temp_dir("log");
+    let out = dir.join("out");
+    let result = rover(
+        &[&["calibrate", "--log", LOG, "--scenario", "straight-line"][..], &FREE, &["--out", out.to_str().unwrap()]]
+            .concat(),
+    );
+    assert!(result.status.success(), "{}", stderr(&result));
+    let estimates = json(&out.join("estimates.json"));
+    assert_eq!(estimates["kind"], "drive-log");
+    assert_eq!(estimates["n"], 3 * 801);
+    for (path, truth, tolerance) in [
+        ("rover.mass", 2.6, 0.05),
+        ("rover.wheels[*].tyre.mu_max", 0.7, 0.05),
+        ("rover.wheels[*].motor.viscous_friction", 0.012, 1e-4),
+    ] {
+        let e = &estimates["parameters"][path];
+        let value = e["estimate"].as_f64().unwrap();
+        assert!((value - truth).abs() < tolerance, "{path}: {value}");
+        assert!(e["std_error"].as_f64().unwrap() > 0.0);
+    }
+    for channel in estimates["channels"].as_array().unwrap() {
+        assert_eq!(channel["sigma_given"], false);
+    }
+    let mass = estimates["parameters"]["rover.mass"]["estimate"].as_f64().unwrap();
+    let fitted = std::fs::read_to_string(out.join("fitted_scenario.toml")).unwrap();
+    assert!(fitted.contains(&format!("mass = {mass}")), "the estimate is in the scenario");
+    let run = rover(&[
+        "run",
+        out.join("fitted_scenario.toml").to_str().unwrap(),
+        "--friction",
+        "slip",
+        "--out",
+        dir.join("run").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(dir.join("run/fitted_scenario/slip/summary.json").exists());
+    for file in ["report.html", "figures/calibration_channels.png", "figures/calibration_residuals.svg"] {
+        assert!(out.join(file).metadata().unwrap().len() > 0, "{file}");
+    }
+}
+
+#[test]
+fn bad_drive_logs_and_free_paths_exit_2_and_write_nothing() {
+    // Each refusal names the file, line and column, or the option and key path.
+    let dir = temp_dir("badlog");
+    let good = std::fs::read_to_string(LOG).unwrap();
+    let write = |name: &str, text: &str| -> String {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.display().to_string()
+    };
+    let no_t = write("no_t.csv", &good.replacen("t,V_1", "time,V_1", 1));
+    let three_v = write("three_v.csv", "t,V_1,V_2,V_3,u\n0,1,1,1,0\n0.1,1,1,1,0.1\n");
+    let backwards = write("backwards.csv", "t,V_1,V_2,V_3,V_4,u\n0,1,1,1,1,0\n0.2,1,1,1,1,0.1\n0.1,1,1,1,1,0.2\n");
+    let nan = write("nan.csv", "t,V_1,V_2,V_3,V_4,u\n0,1,1,1,1,0\n0.1,1,1,1,1,NaN\n");
+    let unknown = write("unknown.csv", "t,V_1,V_2,V_3,V_4,speed\n0,1,1,1,1,0\n");
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, String)> = vec![
+        (vec!["--log", &no_t, "--free", "rover.mass=1:3"], format!("{no_t}: missing required column `t`")),
+        (
+            vec!["--log", &three_v, "--free", "rover.mass=1:3"],
+            "3 voltage columns (V_1, V_2, V_3) for a rover of 4 wheels".into(),
+        ),
+        (
+            vec!["--log", &backwards, "--free", "rover.mass=1:3"],
+            format!("{backwards}: line 4, column `t`: time must increase: 0.1 after 0.2"),
+        ),
+        (
+            vec!["--log", &nan, "--free", "rover.mass=1:3"],
+            format!("{nan}: line 3, column `u`: must be a finite number, got `NaN`"),
+        ),
+        (vec!["--log", &unknown, "--free", "rover.mass=1:3"], "column `speed`: not a time-series column".into()),
+        (vec!["--log", LOG, "--free", "rover.mas=1:3"], "--free rover.mas: rover.mas: no such field".into()),
+        (
+            vec!["--log", LOG, "--free", "rover.slip.combined=0:1"],
+            "--free rover.slip.combined: rover.slip.combined holds string".into(),
+        ),
+        (vec!["--log", LOG, "--free", "rover.slip.max_load_iterations=10:60"], "holds whole numbers".into()),
+        (
+            vec!["--log", LOG, "--free", "rover.mass=-1:3"],
+            "--free rover.mass: the bound -1 is outside the valid range of rover.mass".into(),
+        ),
+        (vec!["--log", LOG, "--free", "rover.mass=1:3", "--sigma", "x=0.1"], "--sigma x:".into()),
+    ];
+    for (more, expected) in cases {
+        let args = [&["calibrate", "--scenario", "straight-line", "--out", o][..], &more].concat();
+        let result = rover(&args);
+        assert_eq!(result.status.code(), Some(2), "{args:?}: {}", stderr(&result));
+        assert!(stderr(&result).contains(&expected), "{args:?}: {}", stderr(&result));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}

@@ -12,6 +12,7 @@
 
 pub mod aggregate;
 mod config;
+mod fields;
 pub mod files;
 mod key_path;
 pub mod shard;
@@ -23,6 +24,7 @@ use toml::Table;
 use rover_uncertainty::{Design, Distribution, Matrix, Role};
 
 pub use config::{MonteCarloConfig, Sampling, VaryConfig};
+pub use fields::{ScenarioFields, valid_range};
 
 use crate::run::{Discard, RunObserver, RunSummary, run_prepared};
 use crate::{FrictionKind, Prepared, Scenario, ScenarioError};
@@ -511,31 +513,7 @@ impl Study {
     /// doubling, then bisection to 1e-12 of the edge or the spread. In log space for a log-normal.
     fn valid_range(&self, target: &key_path::Target, centre: f64, spread: f64, log: bool) -> (f64, f64) {
         let value = |x: f64| if log { x.exp() } else { x };
-        let ok = |x: f64| self.check_one(target, value(x)).is_ok();
-        let edge = |direction: f64| -> f64 {
-            let mut inside = centre;
-            let mut outside = None;
-            for k in 0..7 {
-                let probe = centre + direction * spread * f64::from(1 << k);
-                if ok(probe) {
-                    inside = probe;
-                } else {
-                    outside = Some(probe);
-                    break;
-                }
-            }
-            let Some(mut outside) = outside else { return direction * f64::INFINITY };
-            // To 1e-12 of the larger of the edge and the spread (an edge at 0 is met to 1e-12 spreads).
-            let tolerance = 1e-12 * inside.abs().max(outside.abs()).max(spread);
-            while (outside - inside).abs() > tolerance {
-                let middle = 0.5 * (inside + outside);
-                if ok(middle) { inside = middle } else { outside = middle }
-            }
-            value(inside)
-        };
-        let low = edge(-1.0);
-        let high = edge(1.0);
-        (if log && low == f64::NEG_INFINITY { 0.0 } else { low }, high)
+        valid_range(|x| self.check_one(target, value(x)).is_ok(), centre, spread, log)
     }
 }
 
