@@ -84,6 +84,10 @@ pub struct CalibrateArgs {
     /// Number of starts (at least 1): default 8 for --wheel-table, 2 for --log.
     #[arg(long)]
     pub starts: Option<usize>,
+    /// The optimiser's budget: at most N (p + 1) residual evaluations a start (MINPACK's
+    /// `maxfev` per parameter); a fit that runs out says `converged: false`.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    pub patience: usize,
     /// Output directory.
     #[arg(long, default_value = "out/calibrate")]
     pub out: PathBuf,
@@ -138,7 +142,10 @@ pub(crate) fn options(args: &CalibrateArgs) -> Result<FitOptions, CalibrateError
     if starts == 0 {
         return Err(invalid("--starts", "must be at least 1, got 0"));
     }
-    Ok(FitOptions { starts, seed: args.seed, ..FitOptions::default() })
+    if args.patience == 0 {
+        return Err(invalid("--patience", "must be at least 1, got 0"));
+    }
+    Ok(FitOptions { starts, seed: args.seed, patience: args.patience, ..FitOptions::default() })
 }
 
 /// Refuses an output directory that already holds results, unless `--force`.

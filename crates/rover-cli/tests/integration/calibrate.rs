@@ -71,6 +71,42 @@ fn a_wheel_table_fit_writes_estimates_the_fitted_tyre_plots_and_a_page() {
 }
 
 #[test]
+fn a_fit_that_runs_out_of_budget_says_so_and_exits_3() {
+    // Never a silent success: with a budget of one evaluation round per parameter the
+    // optimiser stops before converging; the results are written all the same, marked
+    // converged: false, with a warning that gives the last values, and the exit code is 3.
+    let dir = temp_dir("budget");
+    let table = linear_table(&dir);
+    let out = dir.join("out");
+    let result = rover(&[
+        "calibrate",
+        "--wheel-table",
+        table.to_str().unwrap(),
+        "--radius",
+        "0.058",
+        "--width",
+        "0.05",
+        "--model",
+        "tmeasy",
+        "--starts",
+        "1",
+        "--patience",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(result.status.code(), Some(3), "{}", stderr(&result));
+    assert!(
+        stderr(&result).contains("did not converge") && stderr(&result).contains("its last values: dmu0 = "),
+        "{}",
+        stderr(&result)
+    );
+    let estimates = json(&out.join("estimates.json"));
+    assert_eq!(estimates["converged"], false);
+    assert!(estimates["termination"].as_str().unwrap().contains("LostPatience"));
+}
+
+#[test]
 fn compare_ranks_models_on_the_measured_cmu_table() {
     // The public CMU single-wheel data (docs/validation.md): the soil's drawbar pull is
     // far from odd in slip (-1.9 locked, +0.06 at s = 0.9), which no tyre curve is; the
