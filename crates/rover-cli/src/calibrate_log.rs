@@ -75,6 +75,15 @@ struct LogEstimates<'a> {
     seed: u64,
 }
 
+/// A range's end in at most four significant digits.
+fn short(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() || (1e-3..1e6).contains(&value.abs()) {
+        format!("{}", (value * 1e4).round() / 1e4)
+    } else {
+        format!("{value:.3e}")
+    }
+}
+
 pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
     let path = args.log.as_deref().ok_or_else(|| invalid("--log", "give --log FILE"))?;
     let argument = args.scenario.as_deref().ok_or_else(|| invalid("--scenario", "required with --log"))?;
@@ -108,7 +117,9 @@ pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
                 return Err(invalid(
                     &at,
                     format!(
-                        "the bound {bound} is outside the valid range of {label} (about [{valid_low}, {valid_high}] with the scenario's other values): {error}"
+                        "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
+                        short(valid_low),
+                        short(valid_high)
                     ),
                 ));
             }
