@@ -49,6 +49,11 @@ pub struct CalibrateArgs {
     /// The tyre model to fit (`rover tyre --list`).
     #[arg(long, value_name = "NAME", conflicts_with = "compare")]
     pub model: Option<String>,
+    /// Fit a soil instead of a tyre: this catalogue soil (`rover soil --list`) is the
+    /// start, with --fix KEY=VALUE held and --free KEY=LOW:HIGH fitted (by default n,
+    /// k_phi or k_phi_prime, c, phi and k), through the rigid-wheel terramechanics.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["model", "compare"])]
+    pub soil: Option<String>,
     /// Fit each of these models (comma separated) and rank them by AIC, BIC and held-out error.
     #[arg(long, value_name = "A,B,...")]
     pub compare: Option<String>,
@@ -71,10 +76,11 @@ pub struct CalibrateArgs {
     /// key for --wheel-table, a scenario key path for --log (`rover.wheels[*].tyre.mu_max`).
     #[arg(long = "free", value_name = "KEY=LOW:HIGH", allow_hyphen_values = true)]
     pub free: Vec<String>,
-    /// A tyre parameter held at a value, KEY=VALUE (repeatable; --wheel-table only).
+    /// A tyre or soil parameter held at a value, KEY=VALUE (repeatable; --wheel-table only).
     #[arg(long = "fix", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub fix: Vec<String>,
-    /// A drive-log channel's noise standard deviation, CHANNEL=VALUE (repeatable); the
+    /// A channel's noise standard deviation, CHANNEL=VALUE (repeatable; a drive log's
+    /// columns, or a soil fit's drawbar_pull_n, lateral_force_n, torque_nm, sinkage_m); the
     /// others are estimated from their residuals.
     #[arg(long = "sigma", value_name = "CHANNEL=VALUE")]
     pub sigma: Vec<String>,
@@ -205,8 +211,11 @@ fn wheel_table(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
         args.wheel_table.as_deref().ok_or_else(|| invalid("--wheel-table", "give --wheel-table FILE or --log FILE"))?;
     let radius = positive("--radius", args.radius)?;
     let width = positive("--width", args.width)?;
+    if args.soil.is_some() {
+        return crate::calibrate_soil::main(args, path, radius, width);
+    }
     if !args.sigma.is_empty() {
-        return Err(invalid("--sigma", "applies to --log only"));
+        return Err(invalid("--sigma", "applies to --log and --soil only"));
     }
     if args.scenario.is_some() {
         return Err(invalid("--scenario", "applies to --log only"));

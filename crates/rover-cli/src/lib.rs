@@ -5,6 +5,7 @@
 
 mod calibrate_cmd;
 mod calibrate_log;
+mod calibrate_soil;
 mod curve_command;
 mod soil_cmd;
 mod study_cmd;

@@ -5,7 +5,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use rover_calibrate::{Fit, LogFit, RankedModel, TyreFit, WheelTable, tyre_fit::predict};
+use rover_calibrate::soil_fit::{SOIL_CHANNELS, predict_soil};
+use rover_calibrate::{Fit, LogFit, RankedModel, SoilFit, TyreFit, WheelTable, tyre_fit::predict};
 use rover_plot::{Figure, Panel, Series, palette};
 
 use crate::html::{escape, figure, number, page_head};
@@ -277,6 +278,101 @@ pub fn write_log_page(dir: &Path, fitted: &LogFit) -> Result<(), ReportError> {
     if let Some(failure) = &fitted.simulated.failure {
         let _ = writeln!(html, "<p><b>warning:</b> the replay at the estimates stopped early: {}</p>", escape(failure));
     }
+    for entry in &entries {
+        figure(&mut html, entry);
+    }
+    html.push_str("</body></html>\n");
+    write_atomic(&dir.join("report.html"), html.as_bytes())
+}
+
+/// Writes `dir/report.html` and `dir/figures/calibration_{soil,residuals}.{png,svg}` for a
+/// soil fitted to a single-wheel table.
+///
+/// # Errors
+/// Plot and I/O errors.
+pub fn write_soil_page(dir: &Path, table: &WheelTable, fitted: &SoilFit) -> Result<(), ReportError> {
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir).map_err(|e| io(&figures_dir, e))?;
+    let contact = fitted.spec.contact(&fitted.fit.values()).ok();
+    let predictions: Vec<[f64; 4]> = match &contact {
+        Some(c) => table.tests.iter().map(|t| predict_soil(c, t)).collect(),
+        None => vec![[f64::NAN; 4]; table.tests.len()],
+    };
+    let measured = |t: &rover_calibrate::WheelTest, k: usize| match k {
+        0 => Some(t.drawbar_pull_n),
+        1 => t.lateral_force_n,
+        2 => t.torque_nm,
+        _ => t.sinkage_m,
+    };
+    let shown: Vec<usize> = (0..4).filter(|&k| table.tests.iter().any(|t| measured(t, k).is_some())).collect();
+    let cols = shown.len().clamp(1, 3);
+    let rows = shown.len().div_ceil(3).max(1);
+    let mut curves =
+        Figure::new(420 * cols as u32, 320 * rows as u32).grid(rows, cols).title("Measured and fitted, per test");
+    let mut residual =
+        Figure::new(420 * cols as u32, 320 * rows as u32).grid(rows, cols).title("Residuals, measured minus model");
+    for (j, &k) in shown.iter().enumerate() {
+        let name = SOIL_CHANNELS[k];
+        let points: Vec<(f64, f64, f64)> = table
+            .tests
+            .iter()
+            .zip(&predictions)
+            .filter_map(|(t, p)| measured(t, k).map(|m| (t.slip, m, p[k])))
+            .collect();
+        let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+        curves = curves.panel(
+            Panel::new()
+                .title(name)
+                .x_label("slip s")
+                .y_label(name)
+                .series(
+                    Series::scatter("measured", xs.clone(), points.iter().map(|p| p.1)).color(rover_plot::Rgb::GREY),
+                )
+                .series(Series::scatter("model", xs.clone(), points.iter().map(|p| p.2)).color(palette(j))),
+        );
+        residual = residual.panel(
+            Panel::new()
+                .title(name)
+                .x_label("slip s")
+                .y_label("residual")
+                .series(Series::scatter("residual", xs, points.iter().map(|p| p.1 - p.2)).color(palette(j))),
+        );
+    }
+    let list = [
+        (
+            "calibration_soil",
+            "Each measured channel and the fitted soil's prediction at the test's load and slip".to_string(),
+            curves,
+        ),
+        ("calibration_residuals", "Residuals against slip".to_string(), residual),
+    ];
+    let entries = save_figures(&figures_dir, &list)?;
+    let mut html = page_head("Calibration: a soil from a single-wheel table");
+    let _ = writeln!(
+        html,
+        "<h1>Calibration of a soil from a single-wheel table</h1>\n<p>Data: <code>{}</code>, {} tests; start: the catalogue soil <code>{}</code>; wheel r = {} m, b = {} m. Each test's forces and sinkage from the rigid-wheel terramechanics at its measured load and slip (docs/soils.md); bounded Levenberg-Marquardt, errors from <i>s</i><sup>2</sup> (<i>J</i><sup>T</sup><i>J</i>)<sup>-1</sup> (docs/calibration.md).</p>",
+        escape(&table.file),
+        table.tests.len(),
+        escape(&fitted.spec.soil),
+        fitted.spec.wheel.radius,
+        fitted.spec.wheel.width
+    );
+    estimates_table(&mut html, &fitted.fit);
+    html.push_str(
+        "<table><tr><th>channel</th><th>values</th><th>sigma</th><th>sigma from</th><th>RMS residual</th></tr>\n",
+    );
+    for c in &fitted.channels {
+        let _ = writeln!(
+            html,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&c.name),
+            c.n,
+            sci(c.sigma),
+            if c.sigma_given { "--sigma" } else { "the residuals" },
+            sci(c.rms_residual)
+        );
+    }
+    html.push_str("</table>\n");
     for entry in &entries {
         figure(&mut html, entry);
     }

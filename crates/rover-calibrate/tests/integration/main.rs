@@ -3,5 +3,6 @@
 mod common;
 mod drive_log;
 mod fit_problems;
+mod soil_table;
 mod wheel_table;
 mod wheel_table_input;

@@ -147,6 +147,57 @@ fn compare_ranks_models_on_the_measured_cmu_table() {
     assert!(page.contains("<h2>Ranking</h2>") && page.contains("kiencke"));
 }
 
+/// The authors' values for the CMU wheel that the soil fit holds (docs/validation.md,
+/// "Against a measured wheel", setup A): Bekker with k_c = 0, their density, stress angles
+/// and rear angle.
+const CMU_FIXED: [&str; 10] = [
+    "--fix",
+    "k_c=0",
+    "--fix",
+    "density=1330",
+    "--fix",
+    "a0=0.412",
+    "--fix",
+    "a1=0.4546",
+    "--fix",
+    "rear_ratio=0.0503",
+];
+
+#[test]
+fn a_soil_fitted_to_the_cmu_table_beats_the_authors_unfitted_values() {
+    // With the authors' own parameters, nothing fitted, the soil model misses the measured
+    // drawbar pull by 7.78 N RMS and the sinkage by 15.3 mm RMS (setup A, measured.rs).
+    // Fitting the exponent, the frictional modulus, cohesion, friction angle and shear
+    // modulus to the same 27 trials must do better on both; it cannot do much better,
+    // because the model's skid side has no law for the locked wheel's deep rut.
+    let dir = temp_dir("soil");
+    let out = dir.join("out");
+    let result = rover(
+        &[
+            &["calibrate", "--wheel-table", CMU, "--radius", "0.058", "--width", "0.05", "--soil", "dry-sand"][..],
+            &CMU_FIXED,
+            &["--out", out.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(result.status.success(), "{}", stderr(&result));
+    let estimates = json(&out.join("estimates.json"));
+    assert_eq!(estimates["kind"], "wheel-table-soil");
+    assert_eq!(estimates["p"], 5);
+    let rms = |name: &str| {
+        estimates["channels"].as_array().unwrap().iter().find(|c| c["name"] == name).unwrap()["rms_residual"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(rms("drawbar_pull_n") < 7.78, "{}", rms("drawbar_pull_n"));
+    assert!(rms("sinkage_m") < 0.0153, "{}", rms("sinkage_m"));
+    assert!(rms("drawbar_pull_n") > 3.0, "the skid side stays out of reach");
+    assert_eq!(estimates["soil"]["density"], 1330.0);
+    let soil = std::fs::read_to_string(out.join("fitted_soil.toml")).unwrap();
+    assert!(soil.contains("k_phi = "), "{soil}");
+    assert!(out.join("figures/calibration_soil.svg").exists());
+}
+
 #[test]
 fn bad_wheel_tables_and_options_exit_2_and_write_nothing() {
     // Every refusal names what is wrong (file, line and column, or the option) and leaves
