@@ -454,6 +454,120 @@ fn tyre_mu<'py>(
     Ok(mu)
 }
 
+/// A fit as a dict: its fields, with `parameters` keyed by name (`parameter_order` gives
+/// the rows and columns of `correlation` and `covariance`).
+fn fit_value(fit: &rover_calibrate::Fit) -> Result<serde_json::Value, serde_json::Error> {
+    let mut value = serde_json::to_value(fit)?;
+    if let serde_json::Value::Object(map) = &mut value {
+        let mut parameters = serde_json::Map::new();
+        for e in &fit.parameters {
+            parameters.insert(e.name.clone(), serde_json::to_value(e)?);
+        }
+        map.insert("parameters".into(), serde_json::Value::Object(parameters));
+        let order = fit.parameters.iter().map(|e| serde_json::Value::String(e.name.clone())).collect();
+        map.insert("parameter_order".into(), serde_json::Value::Array(order));
+        map.insert("starts".into(), serde_json::Value::from(fit.starts.len()));
+    }
+    Ok(value)
+}
+
+/// One fitted tyre model as a dict.
+fn tyre_fit_value(f: &rover_calibrate::TyreFit) -> Result<serde_json::Value, serde_json::Error> {
+    let mut value = fit_value(&f.fit)?;
+    if let serde_json::Value::Object(map) = &mut value {
+        map.insert("model".into(), serde_json::Value::String(f.spec.model.clone()));
+        map.insert("tyre".into(), serde_json::to_value(f.tyre)?);
+        map.insert("k_y".into(), serde_json::Value::from(f.k_y));
+        map.insert("holdout_rmse".into(), serde_json::to_value(f.holdout_rmse)?);
+        map.insert("holdout_n".into(), serde_json::Value::from(f.holdout_n));
+    }
+    Ok(value)
+}
+
+/// Fits a tyre model to a single-wheel table (a CSV with `slip`, `load_n`,
+/// `drawbar_pull_n` and optionally `skid_angle_deg`, `lateral_force_n`, ...), as
+/// `rover calibrate --wheel-table PATH --model MODEL` does, and returns what its
+/// `estimates.json` holds: `parameters` (each with `estimate`, `std_error`, `low95`,
+/// `high95`, `bounds`, `at_bound`), `rss`, `n`, `p`, `aic`, `bic`, `converged`,
+/// `correlation`, `warnings`, the fitted `tyre`. With `compare` (a list of models) it
+/// returns `{"fits": {model: ...}, "ranking": [...]}`, the ranking sorted by AIC.
+/// `free` maps a parameter to `(low, high)`, `fix` to a value; `holdout_fraction` holds
+/// out a share of the tests, chosen by `seed` as the command does. Bad input raises
+/// `ValueError` naming the file, line and column or the parameter.
+#[pyfunction]
+#[pyo3(signature = (path, radius, width, model = None, compare = None, holdout_fraction = None, seed = 1, starts = 8, free = None, fix = None))]
+#[allow(clippy::too_many_arguments)]
+fn calibrate_wheel_table(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    radius: f64,
+    width: f64,
+    model: Option<String>,
+    compare: Option<Vec<String>>,
+    holdout_fraction: Option<f64>,
+    seed: u64,
+    starts: usize,
+    free: Option<std::collections::BTreeMap<String, (f64, f64)>>,
+    fix: Option<std::collections::BTreeMap<String, f64>>,
+) -> PyResult<Py<PyAny>> {
+    use rover_calibrate::{FitOptions, TyreFitSpec, WheelTable, fit_tyre, rank};
+    for (name, value) in [("radius", radius), ("width", width)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(PyValueError::new_err(format!("{name}: must be finite and greater than 0, got {value}")));
+        }
+    }
+    if starts == 0 {
+        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
+    }
+    let models: Vec<String> = match (model, &compare) {
+        (Some(m), None) => vec![m],
+        (None, Some(list)) if !list.is_empty() => list.clone(),
+        _ => return Err(PyValueError::new_err("give model=NAME or compare=[NAME, ...]")),
+    };
+    let free: Vec<(String, f64, f64)> = free.unwrap_or_default().into_iter().map(|(k, (l, h))| (k, l, h)).collect();
+    let fix: Vec<(String, f64)> = fix.unwrap_or_default().into_iter().collect();
+    let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
+    let text = py
+        .detach(|| -> Result<String, rover_calibrate::CalibrateError> {
+            let table = WheelTable::read(&path)?;
+            let (fitted, holdout) = match holdout_fraction {
+                Some(fraction) if !(0.0..=0.9).contains(&fraction) => {
+                    return Err(rover_calibrate::CalibrateError::Invalid {
+                        what: "holdout_fraction".into(),
+                        message: format!("must lie in [0, 0.9], got {fraction}"),
+                    });
+                }
+                Some(fraction) => {
+                    let (fit, held) = table.split(fraction, seed);
+                    (fit, Some(held))
+                }
+                None => (table, None),
+            };
+            let options = FitOptions { starts, seed, ..FitOptions::default() };
+            let mut fits = Vec::with_capacity(models.len());
+            for m in &models {
+                let spec = TyreFitSpec::new(m, &free, &fix, fitted.has_lateral)?;
+                fits.push(fit_tyre(&spec, &fitted, holdout.as_ref(), &options)?);
+            }
+            let json = |e: serde_json::Error| rover_calibrate::CalibrateError::Invalid {
+                what: "result".into(),
+                message: e.to_string(),
+            };
+            let value = if compare.is_some() {
+                let mut map = serde_json::Map::new();
+                for f in &fits {
+                    map.insert(f.spec.model.clone(), tyre_fit_value(f).map_err(json)?);
+                }
+                serde_json::json!({ "fits": map, "ranking": rank(&fits) })
+            } else {
+                tyre_fit_value(&fits[0]).map_err(json)?
+            };
+            serde_json::to_string(&value).map_err(json)
+        })
+        .map_err(error)?;
+    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
@@ -465,5 +579,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_many, m)?)?;
     m.add_function(wrap_pyfunction!(tyre_mu, m)?)?;
+    m.add_function(wrap_pyfunction!(calibrate_wheel_table, m)?)?;
     Ok(())
 }

@@ -209,3 +209,59 @@ def test_a_dict_reads_back_and_its_errors_name_the_key_path():
     with pytest.raises(rover_sim.ScenarioError, match=r"rover\.wheels\[2\]\.tyre\.c: invalid type") as error:
         rover_sim.Scenario.from_dict(d)
     assert "line" not in str(error.value)
+
+
+CMU = Path(__file__).resolve().parents[3] / "data" / "soil" / "cmu-k10mini-smooth-beta0.csv"
+
+
+def test_calibrate_wheel_table_recovers_a_linear_tyre(tmp_path):
+    # A linear tyre of slope 12 saturating at 0.55, with a small deterministic wiggle:
+    # the estimates and their 95 % intervals must hold the truth.
+    lines = ["slip,load_n,drawbar_pull_n"]
+    for k in range(40):
+        s = -0.6 + 0.03 * k
+        mu = max(-0.55, min(0.55, 12 * s)) + 0.004 * np.sin(1.7 * k)
+        lines.append(f"{s},20,{20 * mu}")
+    table = tmp_path / "linear.csv"
+    table.write_text("\n".join(lines) + "\n")
+    fit = rover_sim.calibrate_wheel_table(table, radius=0.058, width=0.05, model="linear")
+    assert fit["converged"] and fit["n"] == 40 and fit["p"] == 2
+    for name, truth in [("slope", 12.0), ("mu_max", 0.55)]:
+        e = fit["parameters"][name]
+        assert e["low95"] <= truth <= e["high95"], (name, e)
+    assert fit["tyre"]["model"] == "linear"
+    assert fit["parameter_order"] == ["slope", "mu_max"]
+
+
+@needs_cli
+def test_calibrate_wheel_table_equals_the_command(tmp_path):
+    # Same table, model, seed and held-out split: the same estimates, bit for bit, as the
+    # command's estimates.json (both are the same Rust code), and the same ranking.
+    out = tmp_path / "out"
+    models = ["linear", "burckhardt", "kiencke"]
+    subprocess.run(
+        [ROVER, "calibrate", "--wheel-table", str(CMU), "--radius", "0.058", "--width", "0.05",
+         "--compare", ",".join(models), "--holdout-fraction", "0.2", "--out", str(out), "--quiet"],
+        check=True,
+    )
+    ours = rover_sim.calibrate_wheel_table(CMU, 0.058, 0.05, compare=models, holdout_fraction=0.2)
+    ranking = json.loads((out / "ranking.json").read_text())
+    assert [m["model"] for m in ours["ranking"]] == [m["model"] for m in ranking["models"]]
+    for model in models:
+        theirs = json.loads((out / model / "estimates.json").read_text())
+        for name, e in theirs["parameters"].items():
+            assert ours["fits"][model]["parameters"][name]["estimate"] == e["estimate"], (model, name)
+            assert ours["fits"][model]["parameters"][name]["std_error"] == e["std_error"], (model, name)
+        assert ours["fits"][model]["aic"] == theirs["aic"]
+        assert ours["fits"][model]["holdout_rmse"] == theirs["holdout_rmse"]
+
+
+def test_calibrate_wheel_table_refuses_bad_input(tmp_path):
+    table = tmp_path / "bad.csv"
+    table.write_text("slip,load_n,drawbar_pull_n\n0.1,20,1\n0.2,20,nan\n")
+    with pytest.raises(ValueError, match=r"bad.csv: line 3, column `drawbar_pull_n`: must be a finite number"):
+        rover_sim.calibrate_wheel_table(table, 0.058, 0.05, model="linear")
+    with pytest.raises(ValueError, match="unknown tyre model `nope`"):
+        rover_sim.calibrate_wheel_table(CMU, 0.058, 0.05, model="nope")
+    with pytest.raises(ValueError, match="the bound 2.5 is outside the valid range"):
+        rover_sim.calibrate_wheel_table(CMU, 0.058, 0.05, model="pacejka-paper", free={"c": (1.5, 2.5)})

@@ -11,6 +11,28 @@ to ``timeseries.csv``)::
     print(run.summary["completed"], run.timeseries["x"][-1])
 """
 
-from ._core import Run, Scenario, ScenarioError, Simulation, builtin_names, load, run, run_many, tyre_mu
+from ._core import (
+    Run,
+    Scenario,
+    ScenarioError,
+    Simulation,
+    builtin_names,
+    calibrate_wheel_table,
+    load,
+    run,
+    run_many,
+    tyre_mu,
+)
 
-__all__ = ["Run", "Scenario", "ScenarioError", "Simulation", "builtin_names", "load", "run", "run_many", "tyre_mu"]
+__all__ = [
+    "Run",
+    "Scenario",
+    "ScenarioError",
+    "Simulation",
+    "builtin_names",
+    "calibrate_wheel_table",
+    "load",
+    "run",
+    "run_many",
+    "tyre_mu",
+]

@@ -1,5 +1,6 @@
 """Types of the Rust extension module behind ``rover_sim``."""
 
+import os
 from typing import Any
 
 import numpy as np
@@ -95,3 +96,17 @@ def tyre_mu(
     **params: float,
 ) -> npt.NDArray[np.float64]:
     """The friction coefficient of a tyre model at every slip, vectorised."""
+
+def calibrate_wheel_table(
+    path: str | os.PathLike[str],
+    radius: float,
+    width: float,
+    model: str | None = None,
+    compare: list[str] | None = None,
+    holdout_fraction: float | None = None,
+    seed: int = 1,
+    starts: int = 8,
+    free: dict[str, tuple[float, float]] | None = None,
+    fix: dict[str, float] | None = None,
+) -> dict[str, Any]:
+    """A tyre model fitted to a single-wheel table, as ``rover calibrate --wheel-table``."""
