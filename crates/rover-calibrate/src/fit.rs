@@ -6,11 +6,12 @@
 //! - **Bounds.** Each parameter is `theta = low + (high - low) (1 + sin z) / 2` of a free
 //!   `z` (the sine map of MINUIT, James and Roos 1975): every `z` is a valid parameter, so
 //!   the unconstrained optimiser never leaves the box.
-//! - **Jacobian.** Central differences in `z`, step [`Z_STEP`] or twice [`FitOptions::step`]; its columns in parallel
-//!   (rayon) when [`FitOptions::parallel`], for residuals that cost a simulation each. A
-//!   point the model refuses (two parameters valid alone but not together) gets the
-//!   one-sided difference from the other side, and the optimiser a residual of
-//!   [`PENALTY`] there, so that it steps back.
+//! - **Jacobian.** Central differences in `z`, step [`Z_STEP`] or twice
+//!   [`FitOptions::step`]; its `2p` shifted evaluations in parallel (rayon) when
+//!   [`FitOptions::parallel_jacobian`], for residuals that cost a simulation each. A point
+//!   the model refuses (two parameters valid alone but not together) gets the one-sided
+//!   difference from the other side, and the optimiser a residual of [`PENALTY`] there,
+//!   so that it steps back.
 //! - **Starts.** Start 0 is the given initial values (when every parameter has one); the
 //!   others are the points of a Latin hypercube ([`rover_uncertainty::Design`]) over the
 //!   box, from the seed: deterministic. The start with the smallest RSS wins.
