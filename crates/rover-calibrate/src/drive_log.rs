@@ -319,6 +319,84 @@ impl Residuals for LogProblem<'_> {
     }
 }
 
+impl DriveLog {
+    /// Gives channel `name` the noise standard deviation `sigma` (`--sigma NAME=SIGMA`).
+    ///
+    /// # Errors
+    /// A channel the log does not have, or a sigma that is not finite and positive.
+    pub fn set_sigma(&mut self, name: &str, sigma: f64) -> Result<(), CalibrateError> {
+        let at = format!("--sigma {name}");
+        if !(sigma.is_finite() && sigma > 0.0) {
+            return Err(CalibrateError::invalid(at, format!("must be finite and greater than 0, got {sigma}")));
+        }
+        let file = self.file.clone();
+        let channel = self
+            .channels
+            .iter_mut()
+            .find(|c| c.name == name)
+            .ok_or_else(|| CalibrateError::invalid(at, format!("{file} has no channel `{name}`")))?;
+        channel.sigma = sigma;
+        channel.sigma_given = true;
+        Ok(())
+    }
+}
+
+/// The fields `free` (`(key path, low, high)`) of `scenario` built with `kind`, and their
+/// bounds: each path must name decimal fields, and each bound must be a value the
+/// scenario's validation accepts with the other fields at the scenario's values; a bound
+/// that is not is refused with the field's valid range around the scenario's value
+/// (bisected as studies bisect it, [`ScenarioFields::valid_range`]).
+///
+/// # Errors
+/// [`CalibrateError::Invalid`] naming `--free PATH`, and the scenario's own errors.
+pub fn free_fields(
+    scenario: &Scenario,
+    kind: FrictionKind,
+    free: &[(String, f64, f64)],
+) -> Result<(ScenarioFields, Vec<(f64, f64)>), CalibrateError> {
+    if free.is_empty() {
+        return Err(CalibrateError::invalid("--free", "give at least one PATH=LOW:HIGH to fit"));
+    }
+    let mut fields = ScenarioFields::new(scenario, kind)?;
+    let mut bounds = Vec::with_capacity(free.len());
+    for (label, low, high) in free {
+        let (low, high) = (*low, *high);
+        let at = format!("--free {label}");
+        if !(low.is_finite() && high.is_finite() && low < high) {
+            return Err(CalibrateError::invalid(
+                at,
+                format!("the bounds must be finite with LOW < HIGH, got {low}:{high}"),
+            ));
+        }
+        let index = fields.add(label).map_err(|message| CalibrateError::invalid(at.clone(), message))?;
+        let current = fields.value(index).unwrap_or(0.5 * (low + high));
+        for bound in [low, high] {
+            if let Err(error) = fields.check(index, bound) {
+                let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
+                return Err(CalibrateError::invalid(
+                    at,
+                    format!(
+                        "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
+                        short(valid_low),
+                        short(valid_high)
+                    ),
+                ));
+            }
+        }
+        bounds.push((low, high));
+    }
+    Ok((fields, bounds))
+}
+
+/// A range's end in at most four significant digits.
+fn short(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() || (1e-3..1e6).contains(&value.abs()) {
+        format!("{}", (value * 1e4).round() / 1e4)
+    } else {
+        format!("{value:.3e}")
+    }
+}
+
 /// A channel's weight and fit, for `estimates.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChannelFit {

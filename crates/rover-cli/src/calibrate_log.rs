@@ -2,9 +2,9 @@
 
 use std::process::ExitCode;
 
+use rover_calibrate::drive_log::free_fields;
 use rover_calibrate::{CalibrateError, DriveLog, Estimate, Fit, FitOptions, fit_log};
 use rover_scenarios::FrictionKind;
-use rover_scenarios::monte_carlo::ScenarioFields;
 use rover_scenarios::output::{write_json, write_text};
 use serde::Serialize;
 
@@ -75,15 +75,6 @@ struct LogEstimates<'a> {
     seed: u64,
 }
 
-/// A range's end in at most four significant digits.
-fn short(value: f64) -> String {
-    if value == 0.0 || !value.is_finite() || (1e-3..1e6).contains(&value.abs()) {
-        format!("{}", (value * 1e4).round() / 1e4)
-    } else {
-        format!("{value:.3e}")
-    }
-}
-
 pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
     let path = args.log.as_deref().ok_or_else(|| invalid("--log", "give --log FILE"))?;
     let argument = args.scenario.as_deref().ok_or_else(|| invalid("--scenario", "required with --log"))?;
@@ -100,45 +91,14 @@ pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
     }
     let kind = FrictionKind::from_name(&args.friction)
         .ok_or_else(|| invalid("--friction", format!("give slip, torque or soil, got `{}`", args.friction)))?;
-    if args.free.is_empty() {
-        return Err(invalid("--free", "give at least one PATH=LOW:HIGH to fit"));
-    }
     let scenario = rover_scenarios::load(argument)?;
-    let mut fields = ScenarioFields::new(&scenario, kind)?;
-    let mut bounds = Vec::new();
-    for text in &args.free {
-        let (label, low, high) = parse_free(text)?;
-        let at = format!("--free {label}");
-        let index = fields.add(&label).map_err(|message| invalid(&at, message))?;
-        let current = fields.value(index).unwrap_or(0.5 * (low + high));
-        for bound in [low, high] {
-            if let Err(error) = fields.check(index, bound) {
-                let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
-                return Err(invalid(
-                    &at,
-                    format!(
-                        "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
-                        short(valid_low),
-                        short(valid_high)
-                    ),
-                ));
-            }
-        }
-        bounds.push((low, high));
-    }
-    let wheels =
-        fields.build(&bounds.iter().map(|b| 0.5 * (b.0 + b.1)).collect::<Vec<_>>())?.1.simulation.rover().wheel_count();
+    let free = args.free.iter().map(|f| parse_free(f)).collect::<Result<Vec<_>, _>>()?;
+    let (fields, bounds) = free_fields(&scenario, kind, &free)?;
+    let wheels = rover_scenarios::prepare(&scenario, kind)?.simulation.rover().wheel_count();
     let mut log = DriveLog::read(path, wheels, kind == FrictionKind::Soil)?;
     for text in &args.sigma {
         let (name, sigma) = parse_pair("--sigma", text)?;
-        if sigma <= 0.0 {
-            return Err(invalid(&format!("--sigma {name}"), format!("must be greater than 0, got {sigma}")));
-        }
-        let channel = log.channels.iter_mut().find(|c| c.name == name).ok_or_else(|| {
-            invalid(&format!("--sigma {name}"), format!("{} has no channel `{name}`", path.display()))
-        })?;
-        channel.sigma = sigma;
-        channel.sigma_given = true;
+        log.set_sigma(&name, sigma)?;
     }
     let options = FitOptions { starts: args.starts.unwrap_or(2), ..options(args)? };
     check_out(args)?;
