@@ -454,6 +454,31 @@ fn tyre_mu<'py>(
     Ok(mu)
 }
 
+/// `{key: (low, high)}` in the dict's order (the parameters' order, which decides the
+/// starts' Latin hypercube: the same order as the command's `--free` options gives the
+/// same fit).
+fn bounds_in_order(free: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64, f64)>> {
+    let mut out = Vec::new();
+    if let Some(free) = free {
+        for (key, value) in free.iter() {
+            let (low, high): (f64, f64) = value.extract()?;
+            out.push((key.extract()?, low, high));
+        }
+    }
+    Ok(out)
+}
+
+/// `{key: value}` in the dict's order.
+fn values_in_order(values: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+    let mut out = Vec::new();
+    if let Some(values) = values {
+        for (key, value) in values.iter() {
+            out.push((key.extract()?, value.extract()?));
+        }
+    }
+    Ok(out)
+}
+
 /// A fit as a dict: its fields, with `parameters` keyed by name (`parameter_order` gives
 /// the rows and columns of `correlation` and `covariance`).
 fn fit_value(fit: &rover_calibrate::Fit) -> Result<serde_json::Value, serde_json::Error> {
@@ -491,7 +516,8 @@ fn tyre_fit_value(f: &rover_calibrate::TyreFit) -> Result<serde_json::Value, ser
 /// `high95`, `bounds`, `at_bound`), `rss`, `n`, `p`, `aic`, `bic`, `converged`,
 /// `correlation`, `warnings`, the fitted `tyre`. With `compare` (a list of models) it
 /// returns `{"fits": {model: ...}, "ranking": [...]}`, the ranking sorted by AIC.
-/// `free` maps a parameter to `(low, high)`, `fix` to a value; `holdout_fraction` holds
+/// `free` maps a parameter to `(low, high)`, `fix` to a value (in the dict's order, as the
+/// command takes its options); `holdout_fraction` holds
 /// out a share of the tests, chosen by `seed` as the command does. Bad input raises
 /// `ValueError` naming the file, line and column or the parameter.
 #[pyfunction]
@@ -507,8 +533,8 @@ fn calibrate_wheel_table(
     holdout_fraction: Option<f64>,
     seed: u64,
     starts: usize,
-    free: Option<std::collections::BTreeMap<String, (f64, f64)>>,
-    fix: Option<std::collections::BTreeMap<String, f64>>,
+    free: Option<&Bound<'_, PyDict>>,
+    fix: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyAny>> {
     use rover_calibrate::{FitOptions, TyreFitSpec, WheelTable, fit_tyre, rank};
     for (name, value) in [("radius", radius), ("width", width)] {
@@ -524,8 +550,8 @@ fn calibrate_wheel_table(
         (None, Some(list)) if !list.is_empty() => list.clone(),
         _ => return Err(PyValueError::new_err("give model=NAME or compare=[NAME, ...]")),
     };
-    let free: Vec<(String, f64, f64)> = free.unwrap_or_default().into_iter().map(|(k, (l, h))| (k, l, h)).collect();
-    let fix: Vec<(String, f64)> = fix.unwrap_or_default().into_iter().collect();
+    let free = bounds_in_order(free)?;
+    let fix = values_in_order(fix)?;
     let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
     let text = py
         .detach(|| -> Result<String, rover_calibrate::CalibrateError> {
@@ -568,6 +594,116 @@ fn calibrate_wheel_table(
     Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
 }
 
+/// Fits fields of `scenario` (a `Scenario`) to a drive log (a CSV with `t`, `V_1..V_n`
+/// and measured `timeseries.csv` columns), as `rover calibrate --log PATH` does: the
+/// logged voltages replayed through the simulation. `free` maps key paths to `(low,
+/// high)` (`{"rover.wheels[*].tyre.mu_max": (0.3, 1.5)}`), `sigma` channels to their noise
+/// sd (the others estimated). Returns the dict of `estimates.json` (`parameters` by key
+/// path, `channels`, ...) with `scenario`, the fitted `Scenario`. Bad input raises
+/// `ValueError` naming the file, line and column or the key path.
+#[pyfunction]
+#[pyo3(signature = (path, scenario, free, friction = "slip", sigma = None, seed = 1, starts = 2))]
+#[allow(clippy::too_many_arguments)]
+fn calibrate_log(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    scenario: &Scenario,
+    free: &Bound<'_, PyDict>,
+    friction: &str,
+    sigma: Option<&Bound<'_, PyDict>>,
+    seed: u64,
+    starts: usize,
+) -> PyResult<Py<PyAny>> {
+    use rover_calibrate::{DriveLog, FitOptions, drive_log::free_fields, fit_log};
+    if starts == 0 {
+        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
+    }
+    let kind = friction_kind(friction)?;
+    let free = bounds_in_order(Some(free))?;
+    let sigma = values_in_order(sigma)?;
+    let base = scenario.inner.clone();
+    let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
+    let (text, fitted) = py
+        .detach(|| -> Result<(String, rover_scenarios::Scenario), rover_calibrate::CalibrateError> {
+            let (fields, bounds) = free_fields(&base, kind, &free)?;
+            let wheels = prepare(&base, kind)?.simulation.rover().wheel_count();
+            let mut log = DriveLog::read(&path, wheels, kind == FrictionKind::Soil)?;
+            for (name, value) in &sigma {
+                log.set_sigma(name, *value)?;
+            }
+            let options = FitOptions { starts, seed, ..FitOptions::default() };
+            let result = fit_log(&fields, &log, kind, &bounds, &options)?;
+            let json = |e: serde_json::Error| rover_calibrate::CalibrateError::Invalid {
+                what: "result".into(),
+                message: e.to_string(),
+            };
+            let mut value = fit_value(&result.fit).map_err(json)?;
+            if let serde_json::Value::Object(map) = &mut value {
+                map.insert("channels".into(), serde_json::to_value(&result.channels).map_err(json)?);
+                map.insert("replay_failure".into(), serde_json::to_value(&result.simulated.failure).map_err(json)?);
+                map.insert("logged_rows".into(), serde_json::Value::from(log.times.len()));
+            }
+            Ok((serde_json::to_string(&value).map_err(json)?, result.scenario))
+        })
+        .map_err(error)?;
+    let dict = py.import("json")?.call_method1("loads", (text,))?.cast_into::<PyDict>()?;
+    dict.set_item("scenario", Scenario { inner: fitted })?;
+    Ok(dict.into_any().unbind())
+}
+
+/// Fits a catalogue soil's parameters to a single-wheel table through the rigid-wheel
+/// terramechanics, as `rover calibrate --wheel-table PATH --soil SOIL` does: `free` maps
+/// soil keys to `(low, high)` (default: `n`, the frictional modulus, `c`, `phi`, `k`),
+/// `fix` holds values, `sigma` gives channels' noise sd (`drawbar_pull_n`, `sinkage_m`,
+/// ...; the others estimated). Returns the dict of `estimates.json`, with `soil`, every
+/// parameter of the fitted soil.
+#[pyfunction]
+#[pyo3(signature = (path, radius, width, soil, free = None, fix = None, sigma = None, seed = 1, starts = 8))]
+#[allow(clippy::too_many_arguments)]
+fn calibrate_soil_table(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    radius: f64,
+    width: f64,
+    soil: &str,
+    free: Option<&Bound<'_, PyDict>>,
+    fix: Option<&Bound<'_, PyDict>>,
+    sigma: Option<&Bound<'_, PyDict>>,
+    seed: u64,
+    starts: usize,
+) -> PyResult<Py<PyAny>> {
+    use rover_calibrate::{FitOptions, SoilFitSpec, WheelTable, fit_soil};
+    if starts == 0 {
+        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
+    }
+    let free = bounds_in_order(free)?;
+    let fix = values_in_order(fix)?;
+    let sigma = values_in_order(sigma)?;
+    if let Some((name, value)) = sigma.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
+        return Err(PyValueError::new_err(format!("--sigma {name}: must be finite and greater than 0, got {value}")));
+    }
+    let wheel = rover_terramechanics::SoilWheel { radius, width, grouser_height: 0.0, grouser_count: 0 };
+    let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
+    let text = py
+        .detach(|| -> Result<String, rover_calibrate::CalibrateError> {
+            let spec = SoilFitSpec::new(soil, &free, &fix, wheel, 9.81)?;
+            let table = WheelTable::read(&path)?;
+            let result = fit_soil(&spec, &table, &sigma, &FitOptions { starts, seed, ..FitOptions::default() })?;
+            let json = |e: serde_json::Error| rover_calibrate::CalibrateError::Invalid {
+                what: "result".into(),
+                message: e.to_string(),
+            };
+            let mut value = fit_value(&result.fit).map_err(json)?;
+            if let serde_json::Value::Object(map) = &mut value {
+                map.insert("channels".into(), serde_json::to_value(&result.channels).map_err(json)?);
+                map.insert("soil".into(), serde_json::to_value(result.soil).map_err(json)?);
+            }
+            serde_json::to_string(&value).map_err(json)
+        })
+        .map_err(error)?;
+    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
@@ -580,5 +716,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_many, m)?)?;
     m.add_function(wrap_pyfunction!(tyre_mu, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate_wheel_table, m)?)?;
+    m.add_function(wrap_pyfunction!(calibrate_log, m)?)?;
+    m.add_function(wrap_pyfunction!(calibrate_soil_table, m)?)?;
     Ok(())
 }

@@ -265,3 +265,50 @@ def test_calibrate_wheel_table_refuses_bad_input(tmp_path):
         rover_sim.calibrate_wheel_table(CMU, 0.058, 0.05, model="nope")
     with pytest.raises(ValueError, match="the bound 2.5 is outside the valid range"):
         rover_sim.calibrate_wheel_table(CMU, 0.058, 0.05, model="pacejka-paper", free={"c": (1.5, 2.5)})
+
+
+LOG = Path(__file__).resolve().parents[3] / "data" / "calibration" / "straight-line-log.csv"
+LOG_FREE = {
+    "rover.mass": (1.5, 4.0),
+    "rover.wheels[*].tyre.mu_max": (0.3, 1.5),
+    "rover.wheels[*].motor.viscous_friction": (0.001, 0.05),
+}
+
+
+@needs_cli
+def test_calibrate_log_equals_the_command_and_its_scenario_runs(tmp_path):
+    # The committed synthetic log (mass 2.6, mu_max 0.7, motor friction 0.012): the same
+    # estimates as the command's, bit for bit, and the fitted Scenario runs.
+    out = tmp_path / "out"
+    args = [ROVER, "calibrate", "--log", str(LOG), "--scenario", "straight-line", "--out", str(out), "--quiet"]
+    for path, (low, high) in LOG_FREE.items():
+        args += ["--free", f"{path}={low}:{high}"]
+    subprocess.run(args, check=True)
+    theirs = json.loads((out / "estimates.json").read_text())
+    ours = rover_sim.calibrate_log(LOG, rover_sim.load("straight-line"), LOG_FREE)
+    for path in LOG_FREE:
+        assert ours["parameters"][path]["estimate"] == theirs["parameters"][path]["estimate"], path
+    assert abs(ours["parameters"]["rover.mass"]["estimate"] - 2.6) < 0.05
+    fitted = ours["scenario"]
+    assert fitted.get("rover.mass") == ours["parameters"]["rover.mass"]["estimate"]
+    assert rover_sim.run(fitted, friction="slip").summary["completed"]
+
+
+def test_calibrate_log_refuses_bad_paths_and_bounds():
+    scenario = rover_sim.load("straight-line")
+    with pytest.raises(ValueError, match="rover.mas: no such field"):
+        rover_sim.calibrate_log(LOG, scenario, {"rover.mas": (1.0, 3.0)})
+    with pytest.raises(ValueError, match="the bound -1 is outside the valid range of rover.mass"):
+        rover_sim.calibrate_log(LOG, scenario, {"rover.mass": (-1.0, 3.0)})
+
+
+def test_calibrate_soil_table_beats_the_unfitted_soil_on_the_cmu_table():
+    # As the command's test: the fitted soil misses the measured drawbar pull by less
+    # than the authors' unfitted values (7.78 N RMS) and the sinkage by less than 15.3 mm.
+    fit = rover_sim.calibrate_soil_table(
+        CMU, 0.058, 0.05, "dry-sand",
+        fix={"k_c": 0.0, "density": 1330.0, "a0": 0.412, "a1": 0.4546, "rear_ratio": 0.0503},
+    )
+    rms = {c["name"]: c["rms_residual"] for c in fit["channels"]}
+    assert rms["drawbar_pull_n"] < 7.78 and rms["sinkage_m"] < 0.0153
+    assert fit["soil"]["density"] == 1330.0 and fit["p"] == 5

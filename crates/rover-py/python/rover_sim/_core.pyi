@@ -110,3 +110,27 @@ def calibrate_wheel_table(
     fix: dict[str, float] | None = None,
 ) -> dict[str, Any]:
     """A tyre model fitted to a single-wheel table, as ``rover calibrate --wheel-table``."""
+
+def calibrate_log(
+    path: str | os.PathLike[str],
+    scenario: Scenario,
+    free: dict[str, tuple[float, float]],
+    friction: str = "slip",
+    sigma: dict[str, float] | None = None,
+    seed: int = 1,
+    starts: int = 2,
+) -> dict[str, Any]:
+    """Scenario fields fitted to a drive log, as ``rover calibrate --log``; ``["scenario"]`` is the fitted Scenario."""
+
+def calibrate_soil_table(
+    path: str | os.PathLike[str],
+    radius: float,
+    width: float,
+    soil: str,
+    free: dict[str, tuple[float, float]] | None = None,
+    fix: dict[str, float] | None = None,
+    sigma: dict[str, float] | None = None,
+    seed: int = 1,
+    starts: int = 8,
+) -> dict[str, Any]:
+    """A catalogue soil fitted to a single-wheel table, as ``rover calibrate --soil``."""
