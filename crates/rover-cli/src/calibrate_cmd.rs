@@ -40,10 +40,10 @@ pub struct CalibrateArgs {
     /// skid_angle_deg (0 when absent), lateral_force_n, torque_nm, sinkage_m.
     #[arg(long, value_name = "FILE", conflicts_with = "log", required_unless_present = "log")]
     pub wheel_table: Option<PathBuf>,
-    /// The tested wheel's radius (m), > 0 (recorded with the fit; tyre curves do not read it).
+    /// The tested wheel's radius (m), > 0: the soil fit's wheel (tyre curves do not read it).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub radius: Option<f64>,
-    /// The tested wheel's width (m), > 0 (recorded likewise).
+    /// The tested wheel's width (m), > 0 (likewise).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub width: Option<f64>,
     /// The tyre model to fit (`rover tyre --list`).

@@ -119,8 +119,9 @@ enum Command {
         #[arg(long, default_value = "csv", value_parser = format_choice)]
         format: Format,
     },
-    /// Fit parameters to measurements: a tyre model to a single-wheel table
-    /// (--wheel-table), or scenario fields to a drive log (--log); write DIR/estimates.json
+    /// Fit parameters to measurements: a tyre model (--model, --compare) or a soil (--soil)
+    /// to a single-wheel table (--wheel-table), or scenario fields to a drive log (--log);
+    /// write DIR/estimates.json
     /// (estimates, standard errors, 95 % intervals, correlations, AIC, BIC), the fitted
     /// model, plots and report.html (docs/calibration.md).
     #[command(after_help = calibrate_cmd::AFTER_HELP)]
