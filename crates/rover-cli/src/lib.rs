@@ -3,6 +3,9 @@
 //! The binary is [`main_with`] on an empty registry; a lab's own binary passes its
 //! [`Registry`] of tyre models and controllers, which its scenario files then name.
 
+mod calibrate_cmd;
+mod calibrate_log;
+mod calibrate_soil;
 mod curve_command;
 mod fmu_cmd;
 mod soil_cmd;
@@ -117,7 +120,14 @@ enum Command {
         #[arg(long, default_value = "csv", value_parser = format_choice)]
         format: Format,
     },
-    /// Pack a scenario as an FMI 2.0 co-simulation FMU: the wheel voltages in; the pose,
+    /// Fit parameters to measurements: a tyre model (--model, --compare) or a soil (--soil)
+    /// to a single-wheel table (--wheel-table), or scenario fields to a drive log (--log);
+    /// write DIR/estimates.json
+    /// (estimates, standard errors, 95 % intervals, correlations, AIC, BIC), the fitted
+    /// model, plots and report.html (docs/calibration.md).
+    #[command(after_help = calibrate_cmd::AFTER_HELP)]
+    Calibrate(calibrate_cmd::CalibrateArgs),
+    /// Pack a scenario as an FMI 2.0 (or 3.0) co-simulation FMU: the wheel voltages in; the pose,
     /// the body velocities and each wheel's speed, current, slips and forces out; the
     /// scenario's numeric fields as parameters (docs/fmu.md).
     #[command(after_help = EXIT_CODES)]
@@ -384,6 +394,7 @@ fn run_paper(out: &std::path::Path, quiet: bool, quick: bool, force: bool, resum
 
 fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
     match command {
+        Command::Calibrate(args) => Ok(calibrate_cmd::main(&args)),
         Command::Tyre(args) => Ok(tyre_cmd::main(args)),
         Command::Fmu(args) => Ok(fmu_cmd::main(args)),
         Command::Soil(args) => Ok(soil_cmd::main(args)),
