@@ -7,6 +7,7 @@ mod calibrate_cmd;
 mod calibrate_log;
 mod calibrate_soil;
 mod curve_command;
+mod discard;
 mod fmu_cmd;
 mod soil_cmd;
 mod study_cmd;
@@ -462,13 +463,15 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                 validate(&scenario, kind).map_err(|e| locate(e, &argument))?;
             }
             // Never mix a new run's files with an earlier run's.
+            let mut discards = discard::Discards::default();
             for &kind in friction.kinds() {
                 let dir = out.join(&name).join(kind.name());
                 if dir.exists() && !resume {
                     if !force {
                         return Err(ScenarioError::OutputExists { path: dir.display().to_string(), resumable: true });
                     }
-                    std::fs::remove_dir_all(&dir)
+                    discards
+                        .discard(&dir)
                         .map_err(|source| ScenarioError::Io { path: dir.display().to_string(), source })?;
                 }
             }
@@ -496,6 +499,9 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                     }
                 }
             }
+            discards
+                .finish()
+                .map_err(|(path, source)| ScenarioError::Io { path: path.display().to_string(), source })?;
             Ok(if all_completed { ExitCode::SUCCESS } else { ExitCode::from(GOALS_MISSED) })
         }
     }

@@ -403,3 +403,26 @@ fn the_readme_walk_through_works_line_by_line() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn force_replaces_earlier_results_and_leaves_nothing_of_them_behind() {
+    // The earlier results are renamed away at once and removed while the new run computes:
+    // after the command, only the new run's files are there, under the usual names.
+    let dir = temp_dir("force-discard");
+    let out = dir.to_str().unwrap();
+    assert!(rover(&["run", "straight-line", "--friction", "both", "--out", out, "--quiet"]).status.success());
+    let stale = dir.join("straight-line").join("slip").join("stale.txt");
+    std::fs::write(&stale, "from before").unwrap();
+    assert!(rover(&["run", "straight-line", "--friction", "both", "--out", out, "--quiet", "--force"]).status.success());
+    assert!(!stale.exists(), "the earlier results are gone");
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("straight-line"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["slip", "torque"], "no hidden leftovers");
+    for kind in ["slip", "torque"] {
+        assert!(dir.join("straight-line").join(kind).join("timeseries.csv").is_file());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
