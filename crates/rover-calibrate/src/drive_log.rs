@@ -360,32 +360,37 @@ pub fn free_fields(
     let mut fields = ScenarioFields::new(scenario, kind)?;
     let mut bounds = Vec::with_capacity(free.len());
     for (label, low, high) in free {
-        let (low, high) = (*low, *high);
-        let at = format!("--free {label}");
-        if !(low.is_finite() && high.is_finite() && low < high) {
-            return Err(CalibrateError::invalid(
-                at,
-                format!("the bounds must be finite with LOW < HIGH, got {low}:{high}"),
-            ));
-        }
-        let index = fields.add(label).map_err(|message| CalibrateError::invalid(at.clone(), message))?;
-        let current = fields.value(index).unwrap_or(0.5 * (low + high));
-        for bound in [low, high] {
-            if let Err(error) = fields.check(index, bound) {
-                let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
-                return Err(CalibrateError::invalid(
-                    at,
-                    format!(
-                        "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
-                        short(valid_low),
-                        short(valid_high)
-                    ),
-                ));
-            }
-        }
-        bounds.push((low, high));
+        add_checked(&mut fields, label, *low, *high)?;
+        bounds.push((*low, *high));
     }
     Ok((fields, bounds))
+}
+
+/// Adds `label` to `fields` with its bounds checked as [`free_fields`] checks them.
+pub(crate) fn add_checked(fields: &mut ScenarioFields, label: &str, low: f64, high: f64) -> Result<(), CalibrateError> {
+    let at = format!("--free {label}");
+    if !(low.is_finite() && high.is_finite() && low < high) {
+        return Err(CalibrateError::invalid(
+            at,
+            format!("the bounds must be finite with LOW < HIGH, got {low}:{high}"),
+        ));
+    }
+    let index = fields.add(label).map_err(|message| CalibrateError::invalid(at.clone(), message))?;
+    let current = fields.value(index).unwrap_or(0.5 * (low + high));
+    for bound in [low, high] {
+        if let Err(error) = fields.check(index, bound) {
+            let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
+            return Err(CalibrateError::invalid(
+                at,
+                format!(
+                    "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
+                    short(valid_low),
+                    short(valid_high)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A range's end in at most four significant digits.

@@ -297,11 +297,21 @@ pub struct RankedModel {
 /// Ranks fitted models by AIC (their order in the result), with BIC and held-out ranks.
 #[must_use]
 pub fn rank(fits: &[TyreFit]) -> Vec<RankedModel> {
-    let min_aic = fits.iter().map(|f| f.fit.aic).fold(f64::INFINITY, f64::min);
-    let min_bic = fits.iter().map(|f| f.fit.bic).fold(f64::INFINITY, f64::min);
-    let weights: Vec<f64> = fits.iter().map(|f| (-(f.fit.aic - min_aic) / 2.0).exp()).collect();
+    let rows: Vec<RankRow<'_>> = fits.iter().map(|f| (f.spec.model.as_str(), &f.fit, f.holdout_rmse)).collect();
+    rank_fits(&rows)
+}
+
+/// A model to rank: its name, its fit and its held-out RMS error.
+pub type RankRow<'a> = (&'a str, &'a Fit, Option<f64>);
+
+/// As [`rank`], for any fits: `(model, fit, held-out RMS error)` (a drive log's, too).
+#[must_use]
+pub fn rank_fits(fits: &[RankRow<'_>]) -> Vec<RankedModel> {
+    let min_aic = fits.iter().map(|f| f.1.aic).fold(f64::INFINITY, f64::min);
+    let min_bic = fits.iter().map(|f| f.1.bic).fold(f64::INFINITY, f64::min);
+    let weights: Vec<f64> = fits.iter().map(|f| (-(f.1.aic - min_aic) / 2.0).exp()).collect();
     let total: f64 = weights.iter().sum();
-    let rank_by = |key: &dyn Fn(&TyreFit) -> f64| -> Vec<usize> {
+    let rank_by = |key: &dyn Fn(&RankRow<'_>) -> f64| -> Vec<usize> {
         let mut order: Vec<usize> = (0..fits.len()).collect();
         order.sort_by(|&a, &b| key(&fits[a]).total_cmp(&key(&fits[b])).then(a.cmp(&b)));
         let mut ranks = vec![0; fits.len()];
@@ -310,28 +320,28 @@ pub fn rank(fits: &[TyreFit]) -> Vec<RankedModel> {
         }
         ranks
     };
-    let by_aic = rank_by(&|f| f.fit.aic);
-    let by_bic = rank_by(&|f| f.fit.bic);
-    let by_holdout = rank_by(&|f| f.holdout_rmse.unwrap_or(f64::INFINITY));
+    let by_aic = rank_by(&|f| f.1.aic);
+    let by_bic = rank_by(&|f| f.1.bic);
+    let by_holdout = rank_by(&|f| f.2.filter(|h| !h.is_nan()).unwrap_or(f64::INFINITY));
     let mut rows: Vec<RankedModel> = fits
         .iter()
         .enumerate()
-        .map(|(i, f)| RankedModel {
-            model: f.spec.model.clone(),
-            p: f.fit.p,
-            n: f.fit.n,
-            rss: f.fit.rss,
-            rmse: (f.fit.rss / f.fit.n as f64).sqrt(),
-            aic: f.fit.aic,
-            delta_aic: f.fit.aic - min_aic,
+        .map(|(i, &(model, fit, holdout_rmse))| RankedModel {
+            model: model.to_string(),
+            p: fit.p,
+            n: fit.n,
+            rss: fit.rss,
+            rmse: (fit.rss / fit.n as f64).sqrt(),
+            aic: fit.aic,
+            delta_aic: fit.aic - min_aic,
             akaike_weight: weights[i] / total,
-            bic: f.fit.bic,
-            delta_bic: f.fit.bic - min_bic,
-            holdout_rmse: f.holdout_rmse,
+            bic: fit.bic,
+            delta_bic: fit.bic - min_bic,
+            holdout_rmse,
             rank_aic: by_aic[i],
             rank_bic: by_bic[i],
-            rank_holdout: f.holdout_rmse.map(|_| by_holdout[i]),
-            converged: f.fit.converged,
+            rank_holdout: holdout_rmse.map(|_| by_holdout[i]),
+            converged: fit.converged,
         })
         .collect();
     rows.sort_by_key(|r| r.rank_aic);
