@@ -7,6 +7,8 @@
 //!     --holdout-fraction 0.2 --out out/cal
 //! rover calibrate --log drive.csv --scenario straight-line --free 'rover.wheels[*].tyre.mu_max=0.2:1.5' \
 //!     --free rover.mass=1:4 --out out/cal
+//! rover calibrate --log drive.csv --scenario straight-line --compare linear,pacejka-paper,tmeasy \
+//!     --free rover.mass=1:4 --holdout-fraction 0.25 --out out/cal
 //! ```
 //!
 //! Everything is checked before anything is written: bad input is one line on stderr and
@@ -54,14 +56,17 @@ pub struct CalibrateArgs {
     /// k_phi or k_phi_prime, c, phi and k), through the rigid-wheel terramechanics.
     #[arg(long, value_name = "NAME", conflicts_with_all = ["model", "compare"])]
     pub soil: Option<String>,
-    /// Fit each of these models (comma separated) and rank them by AIC, BIC and held-out error.
+    /// Fit each of these tyre models (comma separated) and rank them by AIC, BIC and held-out
+    /// error; with --log, each on every wheel with its curve parameters free.
     #[arg(long, value_name = "A,B,...")]
     pub compare: Option<String>,
-    /// Held-out tests for the ranking (a table like --wheel-table).
+    /// Held-out data for the ranking: a table like --wheel-table, or a second drive log
+    /// like --log (replayed with each fitted scenario).
     #[arg(long, value_name = "FILE", conflicts_with = "holdout_fraction")]
     pub holdout: Option<PathBuf>,
-    /// Hold out this share of the table's tests (in [0, 0.9]), chosen by --seed.
-    #[arg(long, value_name = "F")]
+    /// Hold out this share (in [0, 0.9]): of a table's tests, chosen by --seed; of a
+    /// drive log's duration, its last part (with --compare).
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
     pub holdout_fraction: Option<f64>,
     /// A drive log: CSV with t, V_1..V_n and measured time-series columns.
     #[arg(long, value_name = "FILE")]

@@ -61,18 +61,18 @@ impl<'a> FitOut<'a> {
 
 /// `estimates.json` of a drive log.
 #[derive(Debug, Serialize)]
-struct LogEstimates<'a> {
-    kind: &'static str,
-    data: &'a str,
-    scenario: &'a str,
-    friction: &'a str,
-    logged_rows: usize,
+pub(crate) struct LogEstimates<'a> {
+    pub(crate) kind: &'static str,
+    pub(crate) data: &'a str,
+    pub(crate) scenario: &'a str,
+    pub(crate) friction: &'a str,
+    pub(crate) logged_rows: usize,
     #[serde(flatten)]
-    fit: FitOut<'a>,
-    channels: &'a [rover_calibrate::drive_log::ChannelFit],
+    pub(crate) fit: FitOut<'a>,
+    pub(crate) channels: &'a [rover_calibrate::drive_log::ChannelFit],
     /// Why the replay at the estimates stopped early, if it did.
-    replay_failure: Option<&'a str>,
-    seed: u64,
+    pub(crate) replay_failure: Option<&'a str>,
+    pub(crate) seed: u64,
 }
 
 pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
@@ -80,14 +80,18 @@ pub(crate) fn main(args: &CalibrateArgs) -> Result<ExitCode, CalibrateError> {
     let argument = args.scenario.as_deref().ok_or_else(|| invalid("--scenario", "required with --log"))?;
     for (option, given) in [
         ("--model", args.model.is_some()),
-        ("--compare", args.compare.is_some()),
         ("--fix", !args.fix.is_empty()),
-        ("--holdout", args.holdout.is_some() || args.holdout_fraction.is_some()),
         ("--radius", args.radius.is_some() || args.width.is_some()),
     ] {
         if given {
             return Err(invalid(option, "applies to --wheel-table only"));
         }
+    }
+    if args.compare.is_some() {
+        return crate::calibrate_log_compare::main(args, path, argument);
+    }
+    if args.holdout.is_some() || args.holdout_fraction.is_some() {
+        return Err(invalid("--holdout", "applies to --compare and --wheel-table only"));
     }
     let kind = FrictionKind::from_name(&args.friction)
         .ok_or_else(|| invalid("--friction", format!("give slip, torque or soil, got `{}`", args.friction)))?;

@@ -5,6 +5,7 @@
 
 mod calibrate_cmd;
 mod calibrate_log;
+mod calibrate_log_compare;
 mod calibrate_soil;
 mod curve_command;
 mod fmu_cmd;

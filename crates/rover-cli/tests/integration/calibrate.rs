@@ -374,3 +374,141 @@ fn bad_drive_logs_and_free_paths_exit_2_and_write_nothing() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
+
+/// A 15 s drive log of the straight-line rover on slippery tyres: `pacejka-paper` with
+/// `mu_max` 0.12 (the other parameters its defaults), run by `rover run`, with u, omega_1
+/// and i_1 logged every 0.05 s with seeded Gaussian noise (sd 0.005, 0.05 and 0.01, as
+/// scripts/make-calibration-log.py). At 10 V such tyres spin: slips reach 0.8, so the log
+/// sees the curve past its peak, where the models differ.
+fn slippery_log(dir: &Path) -> PathBuf {
+    let shown = rover(&["show", "straight-line"]);
+    assert!(shown.status.success());
+    let text = String::from_utf8(shown.stdout).unwrap();
+    let text = text.replace("duration = 40.0", "duration = 15.0").replace("mu_max = 1.0", "mu_max = 0.12");
+    let truth = dir.join("truth.toml");
+    std::fs::write(&truth, text).unwrap();
+    let run = rover(&["run", truth.to_str().unwrap(), "--friction", "slip", "--out", dir.to_str().unwrap(), "--quiet"]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let series = std::fs::read_to_string(dir.join("truth/slip/timeseries.csv")).unwrap();
+    let mut lines = series.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // SplitMix64 and Box-Muller: deterministic standard normals.
+    let mut state = 20_261_222_u64;
+    let mut uniform = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut normal = || (-2.0 * (1.0 - uniform()).ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos();
+    let mut log = String::from("# slippery_log: pacejka-paper, mu_max 0.12\nt,V_1,V_2,V_3,V_4,u,omega_1,i_1\n");
+    for line in lines.step_by(5) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let mut row: Vec<String> =
+            ["t", "V_1", "V_2", "V_3", "V_4"].iter().map(|c| cells[col(c)].to_string()).collect();
+        for (name, sd) in [("u", 0.005), ("omega_1", 0.05), ("i_1", 0.01)] {
+            row.push((cells[col(name)].parse::<f64>().unwrap() + sd * normal()).to_string());
+        }
+        log += &(row.join(",") + "\n");
+    }
+    let path = dir.join("slippery-log.csv");
+    std::fs::write(&path, log).unwrap();
+    path
+}
+
+#[test]
+fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
+    // The log was made by pacejka-paper tyres, so pacejka-paper with its four curve
+    // parameters free contains the truth: its RSS can only be the noise's. The linear
+    // curve (slope, cut off at mu_max) cannot bend over past the peak, which these spinning
+    // wheels reach, so it must fall behind by more than any noise could explain (measured:
+    // about 95 AIC and 86 BIC behind; asserted: more than 10 by both, with the two extra
+    // parameters' penalty included). The held-out tail (t >= 11.25 s, 2 V) is cruising at
+    // small slip, where both curves are near their slopes: its error must be finite for
+    // each, and is not asserted to rank them.
+    let dir = temp_dir("logcompare");
+    let log = slippery_log(&dir);
+    let out = dir.join("out");
+    let started = std::time::Instant::now();
+    let result = rover(&[
+        "calibrate",
+        "--log",
+        log.to_str().unwrap(),
+        "--scenario",
+        "straight-line",
+        "--compare",
+        "linear,pacejka-paper",
+        "--free",
+        "rover.wheels[*].tyre.slope=1:100",
+        "--holdout-fraction",
+        "0.25",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    println!("compare of two models on a 15 s log: {:.2} s", started.elapsed().as_secs_f64());
+    assert!(result.status.success(), "{}", stderr(&result));
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(stdout.contains("pacejka-paper: rover.wheels[*].tyre.slope skipped"), "{stdout}");
+    let ranking = json(&out.join("ranking.json"));
+    let models = ranking["models"].as_array().unwrap();
+    assert_eq!(models[0]["model"], "pacejka-paper", "{ranking}");
+    assert_eq!(models[0]["rank_bic"], 1);
+    assert!(models[1]["delta_aic"].as_f64().unwrap() > 10.0, "{ranking}");
+    assert!(models[1]["delta_bic"].as_f64().unwrap() > 10.0, "{ranking}");
+    assert_eq!(models[0]["p"], 4);
+    assert_eq!(models[1]["p"], 2);
+    for m in models {
+        let held = m["holdout_rmse"].as_f64().unwrap();
+        assert!(held.is_finite() && held > 0.0, "{m}");
+        assert_eq!(m["converged"], true);
+        assert_eq!(m["n"], models[0]["n"], "the same residuals for every model");
+    }
+    let linear = json(&out.join("linear/estimates.json"));
+    assert_eq!(linear["parameters"]["rover.wheels[*].tyre.slope"]["bounds"][1], 100.0, "the user's bounds");
+    assert!(linear["holdout_n"].as_u64().unwrap() > 0);
+    let pacejka = json(&out.join("pacejka-paper/estimates.json"));
+    let mu = pacejka["parameters"]["rover.wheels[*].tyre.mu_max"]["estimate"].as_f64().unwrap();
+    assert!((mu - 0.12).abs() < 0.02, "mu_max {mu}");
+    for model in ["linear", "pacejka-paper"] {
+        for file in ["fitted_scenario.toml", "report.html", "figures/calibration_channels.png"] {
+            assert!(out.join(model).join(file).metadata().unwrap().len() > 0, "{model}/{file}");
+        }
+        let fitted = std::fs::read_to_string(out.join(model).join("fitted_scenario.toml")).unwrap();
+        assert!(fitted.contains(&format!("model = \"{model}\"")), "{model}: the tyre replaced");
+    }
+}
+
+#[test]
+fn bad_compare_options_on_a_drive_log_exit_2_and_write_nothing() {
+    let dir = temp_dir("badlogcompare");
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--compare", "linear,nope"], "--compare: unknown tyre model `nope`"),
+        (vec!["--compare", "linear,lugre"], "--compare: lugre has no default free parameters"),
+        (
+            vec!["--compare", "linear", "--holdout-fraction", "0.95"],
+            "--holdout-fraction: must lie in [0, 0.9], got 0.95",
+        ),
+        (vec!["--compare", "linear", "--holdout-fraction", "-0.1"], "--holdout-fraction: must lie in [0, 0.9]"),
+        (
+            vec!["--compare", "linear,burckhardt", "--free", "rover.wheels[*].tyre.s_crit=0.05:0.5"],
+            "--free rover.wheels[*].tyre.s_crit: none of the compared models (linear, burckhardt) has a parameter `s_crit`",
+        ),
+        (
+            vec!["--compare", "linear", "--free", "rover.wheels[0].tyre.slope=1:50"],
+            "--free rover.wheels[0].tyre.slope: --compare puts each model on every wheel",
+        ),
+        (vec!["--compare", "linear", "--holdout", "missing.csv"], "missing.csv: cannot read the file"),
+        (vec!["--holdout-fraction", "0.2", "--free", "rover.mass=1:3"], "--holdout: applies to --compare"),
+    ];
+    for (more, expected) in cases {
+        let args = [&["calibrate", "--log", LOG, "--scenario", "straight-line", "--out", o][..], &more].concat();
+        let result = rover(&args);
+        assert_eq!(result.status.code(), Some(2), "{args:?}: {}", stderr(&result));
+        assert!(stderr(&result).contains(expected), "{args:?}: {}", stderr(&result));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
