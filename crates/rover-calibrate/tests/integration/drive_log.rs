@@ -94,3 +94,47 @@ fn drive_log_intervals_cover_the_truth_over_50_seeds() {
         assert!((0.88..=1.0).contains(&share), "{}: {share}", LOG_FIELDS[k].0);
     }
 }
+
+#[test]
+fn compare_setups_put_each_model_on_every_wheel_with_its_default_bounds() {
+    // What `--compare` fits on a log, without fitting: the user's non-tyre field first, then
+    // the model's curve parameters with the wheel-table bounds; a user tyre path re-bounds
+    // the models that have it and is skipped for the others.
+    use rover_calibrate::log_compare::{compare_models, log_models};
+    use rover_calibrate::tyre_fit::default_bounds;
+    let base = rover_scenarios::builtin("straight-line").unwrap();
+    let models = compare_models("linear, burckhardt").unwrap();
+    let free = vec![("rover.mass".to_string(), 1.5, 4.0), ("rover.wheels[*].tyre.slope".to_string(), 1.0, 100.0)];
+    let setups = log_models(&base, FrictionKind::Slip, &models, &free).unwrap();
+    let linear = &setups[0];
+    assert_eq!(linear.fields.labels(), ["rover.mass", "rover.wheels[*].tyre.slope", "rover.wheels[*].tyre.mu_max"]);
+    assert_eq!(linear.bounds, [(1.5, 4.0), (1.0, 100.0), (0.01, 3.0)]);
+    assert!(linear.skipped.is_empty());
+    assert!(linear.scenario.rover.wheels.iter().all(|w| w.tyre.model_name() == "linear"));
+    let burckhardt = &setups[1];
+    let expected: Vec<(f64, f64)> =
+        [(1.5, 4.0)].into_iter().chain(default_bounds("burckhardt").iter().map(|&(_, l, h)| (l, h))).collect();
+    assert_eq!(burckhardt.bounds, expected);
+    assert_eq!(burckhardt.skipped, ["rover.wheels[*].tyre.slope"]);
+    // Each setup builds at its defaults, a burckhardt rover on every wheel.
+    let values: Vec<f64> = (0..burckhardt.bounds.len()).map(|k| burckhardt.fields.value(k).unwrap()).collect();
+    assert!(burckhardt.fields.build(&values).is_ok());
+    assert!(compare_models("linear,nope").unwrap_err().to_string().contains("unknown tyre model `nope`"));
+    assert!(compare_models("linear,linear").unwrap_err().to_string().contains("named twice"));
+}
+
+#[test]
+fn a_held_out_fraction_is_the_logs_contiguous_tail() {
+    let text = synthetic_log("straight-line", 10.0, 5, 3);
+    let log = DriveLog::parse(&text, "log.csv", 4, false).unwrap();
+    let (head, cut) = log.split_tail(0.25).unwrap();
+    let end = *log.times.last().unwrap();
+    assert_eq!(head.times.len(), cut);
+    assert!(head.times.iter().all(|&t| t < 0.75 * end));
+    assert!(log.times[cut] >= 0.75 * end);
+    assert!(head.channels.iter().all(|c| c.values.iter().all(|&(row, _)| row < cut)));
+    assert_eq!(log.split_tail(0.0).unwrap().1, log.times.len());
+    for bad in [-0.1, 0.95, f64::NAN] {
+        assert!(log.split_tail(bad).unwrap_err().to_string().starts_with("--holdout-fraction: must lie in [0, 0.9]"));
+    }
+}

@@ -512,3 +512,35 @@ fn bad_compare_options_on_a_drive_log_exit_2_and_write_nothing() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
+
+#[test]
+fn compare_on_a_drive_log_scores_a_second_log_held_out() {
+    // --holdout LOG2 replays the committed 40 s log (another rover: mass 2.6 kg, mu_max 0.7)
+    // with each model fitted to the slippery 15 s log: every row of it is scored.
+    let dir = temp_dir("logholdout");
+    let log = slippery_log(&dir);
+    let out = dir.join("out");
+    let result = rover(&[
+        "calibrate",
+        "--log",
+        log.to_str().unwrap(),
+        "--scenario",
+        "straight-line",
+        "--compare",
+        "linear",
+        "--starts",
+        "1",
+        "--holdout",
+        LOG,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    let estimates = json(&out.join("linear/estimates.json"));
+    assert_eq!(estimates["holdout_n"], 3 * 801);
+    assert!(estimates["holdout_rmse"].as_f64().unwrap().is_finite());
+    let ranking = json(&out.join("ranking.json"));
+    assert_eq!(ranking["holdout"], LOG);
+    assert_eq!(ranking["models"][0]["rank_holdout"], 1);
+}
