@@ -62,7 +62,7 @@ pub(crate) fn main(args: &CalibrateArgs, path: &Path, argument: &str) -> Result<
         (None, Some(fraction)) => {
             let (head, cut) = log.split_tail(fraction)?;
             let name = format!(
-                "the last {fraction} of the log's duration (t >= {:.4} s), replayed on",
+                "the log's rows from t = {} s on (the last {fraction} of its duration), scored on the same replay",
                 log.times.get(cut).copied().unwrap_or(f64::NAN)
             );
             (head, Some(log.clone()), cut, Some(name))
