@@ -61,11 +61,16 @@ pub(crate) fn main(args: &CalibrateArgs, path: &Path, argument: &str) -> Result<
         }
         (None, Some(fraction)) => {
             let (head, cut) = log.split_tail(fraction)?;
-            let name = format!(
-                "the log's rows from t = {} s on (the last {fraction} of its duration), scored on the same replay",
-                log.times.get(cut).copied().unwrap_or(f64::NAN)
-            );
-            (head, Some(log.clone()), cut, Some(name))
+            match log.times.get(cut) {
+                Some(t) => {
+                    let name = format!(
+                        "the log's rows from t = {t} s on (the last {fraction} of its duration), scored on the same replay"
+                    );
+                    (head, Some(log.clone()), cut, Some(name))
+                }
+                // Nothing held out (a fraction of 0).
+                None => (head, None, cut, None),
+            }
         }
         (None, None) => (log.clone(), None, 0, None),
     };

@@ -544,3 +544,37 @@ fn compare_on_a_drive_log_scores_a_second_log_held_out() {
     assert_eq!(ranking["holdout"], LOG);
     assert_eq!(ranking["models"][0]["rank_holdout"], 1);
 }
+
+#[test]
+fn a_drive_log_compare_whose_fit_runs_out_of_budget_writes_it_and_exits_3() {
+    // One residual evaluation per parameter and start cannot converge: every file is still
+    // written, with converged false in the ranking and the model's estimates.
+    let dir = temp_dir("logcompare3");
+    let log = slippery_log(&dir);
+    let out = dir.join("out");
+    let result = rover(&[
+        "calibrate",
+        "--log",
+        log.to_str().unwrap(),
+        "--scenario",
+        "straight-line",
+        "--compare",
+        "linear",
+        "--starts",
+        "1",
+        "--patience",
+        "1",
+        "--holdout-fraction",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(result.status.code(), Some(3), "{}", stderr(&result));
+    assert!(stderr(&result).contains("did not converge"), "{}", stderr(&result));
+    let ranking = json(&out.join("ranking.json"));
+    assert_eq!(ranking["models"][0]["converged"], false);
+    assert!(ranking["holdout"].is_null(), "a fraction of 0 holds nothing out");
+    assert_eq!(json(&out.join("linear/estimates.json"))["converged"], false);
+    assert!(out.join("linear/fitted_scenario.toml").exists());
+}
