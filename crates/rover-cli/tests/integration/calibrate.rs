@@ -422,12 +422,13 @@ fn slippery_log(dir: &Path) -> PathBuf {
 fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
     // The log was made by pacejka-paper tyres, so pacejka-paper with its four curve
     // parameters free contains the truth: its RSS can only be the noise's. The linear
-    // curve (slope, cut off at mu_max) cannot bend over past the peak, which these spinning
-    // wheels reach, so it must fall behind by more than any noise could explain (measured:
-    // about 95 AIC and 86 BIC behind; asserted: more than 10 by both, with the two extra
-    // parameters' penalty included). The held-out tail (t >= 11.25 s, 2 V) is cruising at
-    // small slip, where both curves are near their slopes: its error must be finite for
-    // each, and is not asserted to rank them.
+    // curve (slope, cut off at mu_max) cannot bend over past the peak, which these
+    // spinning wheels reach, so it must fall behind by more than any noise could explain.
+    // Measured in this draw of the noise: 26 AIC and 17 BIC behind (152 and 143 on the
+    // committed data/calibration/slippery-log.csv, another draw, all of it fitted).
+    // Asserted: more than 10 by both, the two extra parameters' penalty included. The
+    // held-out tail (t >= 11.25 s, 2 V) is cruising at small slip, where both curves are
+    // near their slopes: its error must be finite for each, and is not asserted to rank them.
     let dir = temp_dir("logcompare");
     let log = slippery_log(&dir);
     let out = dir.join("out");
@@ -441,7 +442,7 @@ fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
         "--compare",
         "linear,pacejka-paper",
         "--free",
-        "rover.wheels[*].tyre.slope=1:100",
+        "rover.wheels[*].tyre.slope=1:150",
         "--holdout-fraction",
         "0.25",
         "--out",
@@ -453,6 +454,7 @@ fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
     assert!(stdout.contains("pacejka-paper: rover.wheels[*].tyre.slope skipped"), "{stdout}");
     let ranking = json(&out.join("ranking.json"));
     let models = ranking["models"].as_array().unwrap();
+    println!("{} behind by {} AIC and {} BIC", models[1]["model"], models[1]["delta_aic"], models[1]["delta_bic"]);
     assert_eq!(models[0]["model"], "pacejka-paper", "{ranking}");
     assert_eq!(models[0]["rank_bic"], 1);
     assert!(models[1]["delta_aic"].as_f64().unwrap() > 10.0, "{ranking}");
@@ -466,7 +468,7 @@ fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
         assert_eq!(m["n"], models[0]["n"], "the same residuals for every model");
     }
     let linear = json(&out.join("linear/estimates.json"));
-    assert_eq!(linear["parameters"]["rover.wheels[*].tyre.slope"]["bounds"][1], 100.0, "the user's bounds");
+    assert_eq!(linear["parameters"]["rover.wheels[*].tyre.slope"]["bounds"][1], 150.0, "the user's bounds");
     assert!(linear["holdout_n"].as_u64().unwrap() > 0);
     let pacejka = json(&out.join("pacejka-paper/estimates.json"));
     let mu = pacejka["parameters"]["rover.wheels[*].tyre.mu_max"]["estimate"].as_f64().unwrap();
