@@ -482,6 +482,41 @@ pub fn fit_log(
     } else {
         first
     };
+    finish(fields, log, kind, result)
+}
+
+/// Refits `fields` to `log` with its channels' sigmas as they are, from one start: the
+/// estimates of `from` (a fit of the same fields). `from`'s evaluations are counted in.
+///
+/// # Errors
+/// As [`fit_log`].
+pub fn refit_log(
+    fields: &ScenarioFields,
+    log: &DriveLog,
+    kind: FrictionKind,
+    bounds: &[(f64, f64)],
+    from: &crate::Fit,
+    options: &crate::FitOptions,
+) -> Result<LogFit, CalibrateError> {
+    let options =
+        crate::FitOptions { parallel_jacobian: true, step: options.step.max(LOG_STEP), starts: 1, ..*options };
+    let problem = LogProblem { fields, log, kind };
+    let mut parameters = problem.parameters(bounds);
+    for (q, v) in parameters.iter_mut().zip(from.values()) {
+        q.initial = Some(v);
+    }
+    let mut result = crate::fit(&problem, &parameters, &options);
+    result.evaluations += from.evaluations;
+    finish(fields, log.clone(), kind, result)
+}
+
+/// The fit's scenario, replay and channel summaries at its estimates.
+fn finish(
+    fields: &ScenarioFields,
+    log: DriveLog,
+    kind: FrictionKind,
+    result: crate::Fit,
+) -> Result<LogFit, CalibrateError> {
     let problem = LogProblem { fields, log: &log, kind };
     let (scenario, simulated) = problem.simulate(&result.values())?;
     let raw = problem.raw_residuals(&result.values())?;

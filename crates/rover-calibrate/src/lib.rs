@@ -30,7 +30,7 @@ pub mod stats;
 pub mod tyre_fit;
 pub mod wheel_table;
 
-pub use drive_log::{DriveLog, LogFit, LogProblem, fit_log};
+pub use drive_log::{DriveLog, LogFit, LogProblem, fit_log, refit_log};
 pub use error::CalibrateError;
 pub use fit::{Estimate, Fit, FitOptions, Parameter, Residuals, fit};
 pub use soil_fit::{SoilFit, SoilFitSpec, fit_soil};

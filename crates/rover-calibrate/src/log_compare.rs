@@ -179,6 +179,29 @@ pub fn shared_weights(log: &DriveLog) -> DriveLog {
     log
 }
 
+/// The second stage of the shared weights: each channel of `log` whose sigma was not
+/// given (`estimated`) gets the RMS of `best`'s residuals on it times `sqrt(n / (n - p))`
+/// (`best` being the first stage's best model by AIC), as one fit's second stage does,
+/// but one value for every model.
+#[must_use]
+pub fn second_stage_weights(log: &DriveLog, estimated: &[bool], best: &crate::LogFit) -> DriveLog {
+    let mut log = log.clone();
+    let n = log.measurements() as f64;
+    let p = best.fit.p as f64;
+    let correction = if n > p { (n / (n - p)).sqrt() } else { 1.0 };
+    for ((c, &e), sim) in log.channels.iter_mut().zip(estimated).zip(&best.simulated.values) {
+        if !e || c.values.is_empty() {
+            continue;
+        }
+        let sum: f64 = c.values.iter().map(|&(row, measured)| (measured - sim[row]).powi(2)).sum();
+        let rms = (sum / c.values.len() as f64).sqrt() * correction;
+        if rms.is_finite() && rms > 0.0 {
+            c.sigma = rms;
+        }
+    }
+    log
+}
+
 impl DriveLog {
     /// The rows with `t < (1 - fraction) t_end` (to fit) and the index of the first row
     /// after them (the held-out tail): a contiguous split, since a time series' neighbouring

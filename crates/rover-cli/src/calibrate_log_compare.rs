@@ -5,8 +5,8 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use rover_calibrate::log_compare::{compare_models, holdout_error, log_models, shared_weights};
-use rover_calibrate::{CalibrateError, DriveLog, FitOptions, LogFit, RankedModel, fit_log, rank_fits};
+use rover_calibrate::log_compare::{compare_models, holdout_error, log_models, second_stage_weights, shared_weights};
+use rover_calibrate::{CalibrateError, DriveLog, FitOptions, LogFit, RankedModel, fit_log, rank_fits, refit_log};
 use rover_scenarios::FrictionKind;
 use rover_scenarios::output::{write_json, write_text};
 use serde::Serialize;
@@ -77,11 +77,28 @@ pub(crate) fn main(args: &CalibrateArgs, path: &Path, argument: &str) -> Result<
     let setups = log_models(&scenario, kind, &models, &free)?;
     let options = FitOptions { starts: args.starts.unwrap_or(2), ..options(args)? };
     check_out(args)?;
-    let shared = shared_weights(&fitted_log);
+    // Stage 1: every model with the channels' spreads as weights.
+    let first_weights = shared_weights(&fitted_log);
     let started = std::time::Instant::now();
+    let first = setups
+        .iter()
+        .map(|m| fit_log(&m.fields, &first_weights, kind, &m.bounds, &options))
+        .collect::<Result<Vec<LogFit>, _>>()?;
+    // Stage 2, where a sigma was not given: the noise from the best model's residuals, the
+    // same for every model, and each refitted from its first estimate.
+    let shared = if estimated.iter().any(|&e| e) {
+        let best = (0..first.len()).min_by(|&a, &b| first[a].fit.aic.total_cmp(&first[b].fit.aic)).unwrap_or(0);
+        second_stage_weights(&first_weights, &estimated, &first[best])
+    } else {
+        first_weights.clone()
+    };
     let mut fits: Vec<(LogFit, Option<f64>, usize)> = Vec::with_capacity(setups.len());
-    for m in &setups {
-        let mut fitted = fit_log(&m.fields, &shared, kind, &m.bounds, &options)?;
+    for (m, stage1) in setups.iter().zip(&first) {
+        let mut fitted = if estimated.iter().any(|&e| e) {
+            refit_log(&m.fields, &shared, kind, &m.bounds, &stage1.fit, &options)?
+        } else {
+            stage1.clone()
+        };
         // The weights were shared, not given: say so.
         for (c, &e) in fitted.channels.iter_mut().zip(&estimated) {
             c.sigma_given = !e;

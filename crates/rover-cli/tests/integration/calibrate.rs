@@ -424,9 +424,10 @@ fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
     // parameters free contains the truth: its RSS can only be the noise's. The linear
     // curve (slope, cut off at mu_max) cannot bend over past the peak, which these
     // spinning wheels reach, so it must fall behind by more than any noise could explain.
-    // Measured in this draw of the noise: 26 AIC and 17 BIC behind (152 and 143 on the
+    // Measured in this draw of the noise: 72 AIC and 63 BIC behind (350 and 341 on the
     // committed data/calibration/slippery-log.csv, another draw, all of it fitted).
     // Asserted: more than 10 by both, the two extra parameters' penalty included. The
+    // channels' shared weights come from the best model's residuals: near the noise. The
     // held-out tail (t >= 11.25 s, 2 V) is cruising at small slip, where both curves are
     // near their slopes: its error must be finite for each, and is not asserted to rank them.
     let dir = temp_dir("logcompare");
@@ -466,6 +467,13 @@ fn compare_on_a_drive_log_ranks_the_true_tyre_model_first() {
         assert!(held.is_finite() && held > 0.0, "{m}");
         assert_eq!(m["converged"], true);
         assert_eq!(m["n"], models[0]["n"], "the same residuals for every model");
+    }
+    for (channel, (name, sd)) in
+        ranking["weights"].as_array().unwrap().iter().zip([("u", 0.005), ("omega_1", 0.05), ("i_1", 0.01)])
+    {
+        assert_eq!(channel[0], name);
+        let sigma = channel[1].as_f64().unwrap();
+        assert!((sigma / sd - 1.0).abs() < 0.2, "{name}: weight {sigma} for noise {sd}");
     }
     let linear = json(&out.join("linear/estimates.json"));
     assert_eq!(linear["parameters"]["rover.wheels[*].tyre.slope"]["bounds"][1], 150.0, "the user's bounds");
