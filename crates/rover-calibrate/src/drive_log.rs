@@ -360,32 +360,37 @@ pub fn free_fields(
     let mut fields = ScenarioFields::new(scenario, kind)?;
     let mut bounds = Vec::with_capacity(free.len());
     for (label, low, high) in free {
-        let (low, high) = (*low, *high);
-        let at = format!("--free {label}");
-        if !(low.is_finite() && high.is_finite() && low < high) {
-            return Err(CalibrateError::invalid(
-                at,
-                format!("the bounds must be finite with LOW < HIGH, got {low}:{high}"),
-            ));
-        }
-        let index = fields.add(label).map_err(|message| CalibrateError::invalid(at.clone(), message))?;
-        let current = fields.value(index).unwrap_or(0.5 * (low + high));
-        for bound in [low, high] {
-            if let Err(error) = fields.check(index, bound) {
-                let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
-                return Err(CalibrateError::invalid(
-                    at,
-                    format!(
-                        "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
-                        short(valid_low),
-                        short(valid_high)
-                    ),
-                ));
-            }
-        }
-        bounds.push((low, high));
+        add_checked(&mut fields, label, *low, *high)?;
+        bounds.push((*low, *high));
     }
     Ok((fields, bounds))
+}
+
+/// Adds `label` to `fields` with its bounds checked as [`free_fields`] checks them.
+pub(crate) fn add_checked(fields: &mut ScenarioFields, label: &str, low: f64, high: f64) -> Result<(), CalibrateError> {
+    let at = format!("--free {label}");
+    if !(low.is_finite() && high.is_finite() && low < high) {
+        return Err(CalibrateError::invalid(
+            at,
+            format!("the bounds must be finite with LOW < HIGH, got {low}:{high}"),
+        ));
+    }
+    let index = fields.add(label).map_err(|message| CalibrateError::invalid(at.clone(), message))?;
+    let current = fields.value(index).unwrap_or(0.5 * (low + high));
+    for bound in [low, high] {
+        if let Err(error) = fields.check(index, bound) {
+            let (valid_low, valid_high) = fields.valid_range(index, current, high - low);
+            return Err(CalibrateError::invalid(
+                at,
+                format!(
+                    "the bound {bound} is outside the valid range of {label} (about [{}, {}] with the scenario's other values): {error}",
+                    short(valid_low),
+                    short(valid_high)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A range's end in at most four significant digits.
@@ -477,6 +482,41 @@ pub fn fit_log(
     } else {
         first
     };
+    finish(fields, log, kind, result)
+}
+
+/// Refits `fields` to `log` with its channels' sigmas as they are, from one start: the
+/// estimates of `from` (a fit of the same fields). `from`'s evaluations are counted in.
+///
+/// # Errors
+/// As [`fit_log`].
+pub fn refit_log(
+    fields: &ScenarioFields,
+    log: &DriveLog,
+    kind: FrictionKind,
+    bounds: &[(f64, f64)],
+    from: &crate::Fit,
+    options: &crate::FitOptions,
+) -> Result<LogFit, CalibrateError> {
+    let options =
+        crate::FitOptions { parallel_jacobian: true, step: options.step.max(LOG_STEP), starts: 1, ..*options };
+    let problem = LogProblem { fields, log, kind };
+    let mut parameters = problem.parameters(bounds);
+    for (q, v) in parameters.iter_mut().zip(from.values()) {
+        q.initial = Some(v);
+    }
+    let mut result = crate::fit(&problem, &parameters, &options);
+    result.evaluations += from.evaluations;
+    finish(fields, log.clone(), kind, result)
+}
+
+/// The fit's scenario, replay and channel summaries at its estimates.
+fn finish(
+    fields: &ScenarioFields,
+    log: DriveLog,
+    kind: FrictionKind,
+    result: crate::Fit,
+) -> Result<LogFit, CalibrateError> {
     let problem = LogProblem { fields, log: &log, kind };
     let (scenario, simulated) = problem.simulate(&result.values())?;
     let raw = problem.raw_residuals(&result.values())?;

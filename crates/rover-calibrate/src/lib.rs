@@ -24,14 +24,15 @@ mod csv;
 pub mod drive_log;
 mod error;
 pub mod fit;
+pub mod log_compare;
 pub mod soil_fit;
 pub mod stats;
 pub mod tyre_fit;
 pub mod wheel_table;
 
-pub use drive_log::{DriveLog, LogFit, LogProblem, fit_log};
+pub use drive_log::{DriveLog, LogFit, LogProblem, fit_log, refit_log};
 pub use error::CalibrateError;
 pub use fit::{Estimate, Fit, FitOptions, Parameter, Residuals, fit};
 pub use soil_fit::{SoilFit, SoilFitSpec, fit_soil};
-pub use tyre_fit::{RankedModel, TyreFit, TyreFitSpec, fit_tyre, rank};
+pub use tyre_fit::{RankedModel, TyreFit, TyreFitSpec, fit_tyre, rank, rank_fits};
 pub use wheel_table::{WheelTable, WheelTest};
