@@ -413,7 +413,9 @@ fn force_replaces_earlier_results_and_leaves_nothing_of_them_behind() {
     assert!(rover(&["run", "straight-line", "--friction", "both", "--out", out, "--quiet"]).status.success());
     let stale = dir.join("straight-line").join("slip").join("stale.txt");
     std::fs::write(&stale, "from before").unwrap();
-    assert!(rover(&["run", "straight-line", "--friction", "both", "--out", out, "--quiet", "--force"]).status.success());
+    assert!(
+        rover(&["run", "straight-line", "--friction", "both", "--out", out, "--quiet", "--force"]).status.success()
+    );
     assert!(!stale.exists(), "the earlier results are gone");
     let mut names: Vec<String> = std::fs::read_dir(dir.join("straight-line"))
         .unwrap()
