@@ -64,6 +64,24 @@ pub fn write_wheel_table_page(
 }
 
 /// The estimates, the fit's figures of merit, its warnings and the correlation matrix.
+/// The measured channels' table: name, count, sigma, where the sigma came from, RMS residual.
+fn channels_table<'a>(html: &mut String, channels: impl Iterator<Item = (&'a str, usize, f64, bool, f64)>) {
+    html.push_str(
+        "<table><tr><th>channel</th><th>values</th><th>sigma</th><th>sigma from</th><th>RMS residual</th></tr>\n",
+    );
+    for (name, n, sigma, given, rms) in channels {
+        let _ = writeln!(
+            html,
+            "<tr><td><code>{}</code></td><td>{n}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(name),
+            sci(sigma),
+            if given { "--sigma" } else { "the residuals" },
+            sci(rms)
+        );
+    }
+    html.push_str("</table>\n");
+}
+
 pub(crate) fn estimates_table(html: &mut String, fit: &Fit) {
     let _ = writeln!(
         html,
@@ -260,21 +278,10 @@ pub fn write_log_page(dir: &Path, fitted: &LogFit) -> Result<(), ReportError> {
         log.times.len()
     );
     estimates_table(&mut html, &fitted.fit);
-    html.push_str(
-        "<table><tr><th>channel</th><th>values</th><th>sigma</th><th>sigma from</th><th>RMS residual</th></tr>\n",
+    channels_table(
+        &mut html,
+        fitted.channels.iter().map(|c| (c.name.as_str(), c.n, c.sigma, c.sigma_given, c.rms_residual)),
     );
-    for c in &fitted.channels {
-        let _ = writeln!(
-            html,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            escape(&c.name),
-            c.n,
-            sci(c.sigma),
-            if c.sigma_given { "--sigma" } else { "the residuals" },
-            sci(c.rms_residual)
-        );
-    }
-    html.push_str("</table>\n");
     if let Some(failure) = &fitted.simulated.failure {
         let _ = writeln!(html, "<p><b>warning:</b> the replay at the estimates stopped early: {}</p>", escape(failure));
     }
@@ -358,21 +365,10 @@ pub fn write_soil_page(dir: &Path, table: &WheelTable, fitted: &SoilFit) -> Resu
         fitted.spec.wheel.width
     );
     estimates_table(&mut html, &fitted.fit);
-    html.push_str(
-        "<table><tr><th>channel</th><th>values</th><th>sigma</th><th>sigma from</th><th>RMS residual</th></tr>\n",
+    channels_table(
+        &mut html,
+        fitted.channels.iter().map(|c| (c.name.as_str(), c.n, c.sigma, c.sigma_given, c.rms_residual)),
     );
-    for c in &fitted.channels {
-        let _ = writeln!(
-            html,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            escape(&c.name),
-            c.n,
-            sci(c.sigma),
-            if c.sigma_given { "--sigma" } else { "the residuals" },
-            sci(c.rms_residual)
-        );
-    }
-    html.push_str("</table>\n");
     for entry in &entries {
         figure(&mut html, entry);
     }

@@ -338,16 +338,17 @@ pub unsafe extern "C" fn fmi3DoStep(
     })
 }
 
-/// Getters of the types the FMU has no variables of: fine for no value references.
-macro_rules! no_variables_getter {
-    ($($name:ident: $ty:ty),* $(,)?) => {$(
+/// Getters (`*mut`) and setters (`*const`) of the types the FMU has no variables of: fine
+/// for no value references.
+macro_rules! no_variables {
+    ($($name:ident: *$access:ident $ty:ty),* $(,)?) => {$(
         #[doc = concat!("`", stringify!($name), "`: the FMU has no variables of this type.")]
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(
             instance: Fmi3Instance,
             vrs: *const Fmi3ValueReference,
             nvr: usize,
-            _values: *mut $ty,
+            _values: *$access $ty,
             _n_values: usize,
         ) -> Status {
             with_component(instance, stringify!($name), |_| {
@@ -359,34 +360,13 @@ macro_rules! no_variables_getter {
     )*};
 }
 
-/// Setters of the types the FMU has no variables of.
-macro_rules! no_variables_setter {
-    ($($name:ident: $ty:ty),* $(,)?) => {$(
-        #[doc = concat!("`", stringify!($name), "`: the FMU has no variables of this type.")]
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            instance: Fmi3Instance,
-            vrs: *const Fmi3ValueReference,
-            nvr: usize,
-            _values: *const $ty,
-            _n_values: usize,
-        ) -> Status {
-            with_component(instance, stringify!($name), |_| {
-                // SAFETY: the importer passes `nvr` value references.
-                let vrs = unsafe { slice(vrs, nvr)? };
-                no_variables_of_this_type(vrs, stringify!($name))
-            })
-        }
-    )*};
-}
-
-no_variables_getter!(
-    fmi3GetFloat32: f32, fmi3GetInt8: i8, fmi3GetUInt8: u8, fmi3GetInt16: i16, fmi3GetUInt16: u16,
-    fmi3GetUInt32: u32, fmi3GetInt64: i64, fmi3GetUInt64: u64, fmi3GetBoolean: bool,
-);
-no_variables_setter!(
-    fmi3SetFloat32: f32, fmi3SetInt8: i8, fmi3SetUInt8: u8, fmi3SetInt16: i16, fmi3SetUInt16: u16,
-    fmi3SetUInt32: u32, fmi3SetInt64: i64, fmi3SetUInt64: u64, fmi3SetBoolean: bool,
+no_variables!(
+    fmi3GetFloat32: *mut f32, fmi3GetInt8: *mut i8, fmi3GetUInt8: *mut u8, fmi3GetInt16: *mut i16,
+    fmi3GetUInt16: *mut u16, fmi3GetUInt32: *mut u32, fmi3GetInt64: *mut i64, fmi3GetUInt64: *mut u64,
+    fmi3GetBoolean: *mut bool,
+    fmi3SetFloat32: *const f32, fmi3SetInt8: *const i8, fmi3SetUInt8: *const u8, fmi3SetInt16: *const i16,
+    fmi3SetUInt16: *const u16, fmi3SetUInt32: *const u32, fmi3SetInt64: *const i64, fmi3SetUInt64: *const u64,
+    fmi3SetBoolean: *const bool,
 );
 
 /// Functions the FMU does not offer, each with its exact C signature (after the instance)
