@@ -222,6 +222,12 @@ pub(crate) fn map_on<K: LaneKernel>(path: Path, kernel: &K, xs: &[f64], out: &mu
         }
         #[cfg(target_arch = "x86_64")]
         Path::Avx512 if std::arch::is_x86_feature_detected!("avx512f") => x86::avx512(kernel, xs, out),
+        // At most one 256-bit vector of values (a four-wheeled rover's batch): a pack of
+        // 8 would spend half its work on padding.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx2 if xs.len().min(out.len()) <= 4 && std::arch::is_x86_feature_detected!("avx2") => {
+            x86::avx2_short(kernel, xs, out);
+        }
         #[cfg(target_arch = "x86_64")]
         Path::Avx2 if std::arch::is_x86_feature_detected!("avx2") => x86::avx2(kernel, xs, out),
         _ => portable(kernel, xs, out),
