@@ -39,6 +39,7 @@ pub mod series_file;
 mod soil_config;
 pub mod sweep;
 mod sweep_config;
+mod sync_ahead;
 mod terrain_config;
 mod timeseries_csv;
 mod tyre_config;

@@ -12,6 +12,7 @@ use tempfile::NamedTempFile;
 
 use crate::ScenarioError;
 use crate::run::{RunObserver, RunSummary};
+use crate::sync_ahead::SyncAhead;
 
 /// Columns of the rigid-body block of `timeseries.csv`.
 pub const BODY_COLUMNS: [&str; 13] = ["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"];
@@ -42,6 +43,10 @@ const WRITE_BUFFER: usize = 1 << 18;
 pub struct AtomicFile {
     target: PathBuf,
     writer: BufWriter<NamedTempFile>,
+    /// Bytes written through `writer`, its buffer included.
+    written: u64,
+    /// The syncs asked for by [`AtomicFile::sync_ahead`].
+    ahead: SyncAhead,
 }
 
 impl AtomicFile {
@@ -51,7 +56,20 @@ impl AtomicFile {
     /// [`ScenarioError::Io`] if it cannot be created.
     pub fn create(target: &Path) -> Result<Self, ScenarioError> {
         let file = temporary_beside(target).map_err(|e| io_error(target, e))?;
-        Ok(Self { target: target.to_path_buf(), writer: BufWriter::with_capacity(WRITE_BUFFER, file) })
+        Ok(Self {
+            target: target.to_path_buf(),
+            writer: BufWriter::with_capacity(WRITE_BUFFER, file),
+            written: 0,
+            ahead: SyncAhead::default(),
+        })
+    }
+
+    /// Asks for the data written so far to be synced ahead on a thread of its own
+    /// ([`SyncAhead`]), so that [`AtomicFile::commit`]'s sync is left only the rest: a long
+    /// file's sync then overlaps the writing instead of following it. Never blocks.
+    pub fn sync_ahead(&mut self) {
+        let handed_over = self.written - self.writer.buffer().len() as u64;
+        self.ahead.written(self.writer.get_ref().as_file(), handed_over);
     }
 
     /// The file it becomes.
@@ -60,19 +78,17 @@ impl AtomicFile {
         &self.target
     }
 
-    /// The buffered writer.
-    pub fn writer(&mut self) -> &mut BufWriter<NamedTempFile> {
-        &mut self.writer
-    }
-
     /// Flushes, syncs and renames into place.
     ///
     /// # Errors
     /// [`ScenarioError::Io`] on failure (the temporary file is then removed).
-    pub fn commit(self) -> Result<(), ScenarioError> {
+    pub fn commit(mut self) -> Result<(), ScenarioError> {
         let target = self.target;
         let file = self.writer.into_inner().map_err(|e| io_error(&target, e.into_error()))?;
         file.as_file().sync_all().map_err(|e| io_error(&target, e))?;
+        // After the final sync, which overlaps a sync ahead still running: an error of one
+        // of those still stops the rename.
+        self.ahead.finish().map_err(|e| io_error(&target, e))?;
         file.persist(&target).map(|_| ()).map_err(|e| io_error(&target, e.error))
     }
 }
@@ -80,11 +96,22 @@ impl AtomicFile {
 /// Writes go to the temporary file, through its buffer.
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.writer.write(buf)
+        let n = self.writer.write(buf)?;
+        self.written += n as u64;
+        Ok(n)
     }
 
+    /// A block of at least a quarter of the buffer (a batch of the time series) goes to
+    /// the file directly: copying it into the buffer first would add a pass over it.
     fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
-        self.writer.write_all(buf)
+        if buf.len() >= WRITE_BUFFER / 4 {
+            self.writer.flush()?;
+            self.writer.get_mut().write_all(buf)?;
+        } else {
+            self.writer.write_all(buf)?;
+        }
+        self.written += buf.len() as u64;
+        Ok(())
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
@@ -344,10 +371,37 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), Scen
 /// [`ScenarioError::Io`].
 pub fn write_text(path: &Path, text: &str) -> Result<(), ScenarioError> {
     let mut file = AtomicFile::create(path)?;
-    file.writer().write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
+    file.write_all(text.as_bytes()).map_err(|e| io_error(path, e))?;
     file.commit()
 }
 
 pub(crate) fn io_error(path: &Path, source: std::io::Error) -> ScenarioError {
     ScenarioError::Io { path: path.display().to_string(), source }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_and_large_writes_synced_ahead_keep_the_bytes_in_order() {
+        // Small writes go through the buffer, large ones past it: a large one must
+        // follow what the buffer still holds, and syncing ahead changes nothing.
+        let dir = std::env::temp_dir().join(format!("rover-atomic-file-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("out.txt");
+        let mut file = AtomicFile::create(&path).unwrap();
+        let mut expected = Vec::new();
+        for (k, len) in [10, WRITE_BUFFER / 4, 3, WRITE_BUFFER + 5, 1, WRITE_BUFFER / 4 - 1, 7].into_iter().enumerate()
+        {
+            let block = vec![b'a' + k as u8; len];
+            file.write_all(&block).unwrap();
+            file.sync_ahead();
+            expected.extend_from_slice(&block);
+        }
+        assert!(!path.exists(), "not visible before commit");
+        file.commit().unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), expected);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -1,8 +1,10 @@
 //! `timeseries.csv`, written on a thread of its own: the run copies each row's numbers into
 //! a batch and goes on integrating, while the writer formats the batches and writes them.
 //! Formatting (shortest round-trip digits for every number) costs more than the straight
-//! line's integration, so the two overlap instead of adding up (docs/performance.md,
-//! "Writing the time series"). The bytes are the same as formatting in line.
+//! line's integration, so the two overlap instead of adding up, and the file is synced
+//! ahead as it grows, so that the sync at the end waits for less
+//! (docs/performance.md, "Writing the time series"). The bytes are the same as formatting
+//! in line.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -12,7 +14,7 @@ use std::thread::JoinHandle;
 use rover_sim::Snapshot;
 
 use crate::ScenarioError;
-use crate::output::{AtomicFile, RowLayout, for_each_value, io_error, push_number, timeseries_header};
+use crate::output::{AtomicFile, RowLayout, io_error, push_number, timeseries_header};
 use crate::run::RunObserver;
 
 /// Rows per batch handed to the writer: large enough that the hand-over costs nothing
@@ -128,8 +130,22 @@ impl RunObserver for TimeseriesWriter {
     }
 
     fn record(&mut self, s: &Snapshot) -> Result<(), ScenarioError> {
+        // The values of `for_each_value`, in its order, copied in blocks: the run's thread
+        // does this for every row, so it is kept short (the test below checks the order).
         let batch = &mut self.batch;
-        for_each_value(s, self.sinkage, |_, value| batch.push(value));
+        batch.push(s.t);
+        batch.extend_from_slice(&s.eta);
+        batch.extend_from_slice(&s.nu);
+        for w in &s.wheels {
+            let c = &w.contact;
+            batch.extend_from_slice(&[
+                w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y,
+                c.load,
+            ]);
+        }
+        if self.sinkage {
+            batch.extend(s.wheels.iter().map(|w| w.contact.sinkage));
+        }
         if self.batch.len() >= BATCH_ROWS * self.columns {
             self.send_batch()?;
         }
@@ -164,6 +180,7 @@ fn write_batches(
                     text.push('\n');
                 }
                 write(&mut file, &text)?;
+                file.sync_ahead();
                 let mut values = values;
                 values.clear();
                 // The run may have finished and stopped taking buffers back.
@@ -183,16 +200,26 @@ mod tests {
     use rover_sim::WheelSnapshot;
 
     use super::*;
+    use crate::output::for_each_value;
 
     fn snapshot(n: usize) -> Snapshot {
         // Numbers of every size and sign, and the halfway ties `push_number` special-cases.
         let x = (n as f64 + 0.1) * if n.is_multiple_of(2) { 1e-7 } else { -3.3e5 };
-        let wheel = WheelSnapshot { voltage: x, current: 1.0 / (n as f64 + 1.0), omega: -0.0, ..Default::default() };
+        // Every wheel field different, in every wheel, so that the order is checked.
+        let wheel = |k: usize| {
+            let field = |j: usize| x + (10 * k + j) as f64;
+            let mut wheel =
+                WheelSnapshot { voltage: field(0), current: 1.0 / (n as f64 + 1.0), omega: -0.0, ..Default::default() };
+            let c = &mut wheel.contact;
+            [c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y] = [field(1), field(2), field(3), field(4), field(5)];
+            [c.force_x, c.force_y, c.load, c.sinkage] = [field(6), field(7), field(8), field(9)];
+            wheel
+        };
         Snapshot {
             t: n as f64 * 0.01,
-            eta: [x; 6],
+            eta: std::array::from_fn(|j| x * (j + 1) as f64),
             nu: [5e-324, 1e300, x, 0.3, 9007199254740993.0, 2.5e-5],
-            wheels: vec![wheel; 4],
+            wheels: (0..4).map(wheel).collect(),
             ..Default::default()
         }
     }
@@ -202,30 +229,33 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("rover-timeseries-csv-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        let layout = RowLayout { wheels: 4, sinkage: false };
         let rows = 3 * BATCH_ROWS + 17;
         let path = dir.join("timeseries.csv");
-        let mut writer = TimeseriesWriter::create(&path).unwrap();
-        writer.start(&layout).unwrap();
-        let mut expected = format!("{}\n", timeseries_header(&layout));
-        for n in 0..rows {
-            let s = snapshot(n);
-            writer.record(&s).unwrap();
-            let mut line = String::new();
-            for_each_value(&s, false, |index, value| {
-                if index > 0 {
-                    line.push(',');
-                }
-                push_number(&mut line, value);
-            });
-            expected.push_str(&line);
-            expected.push('\n');
+        let mut layout = RowLayout { wheels: 4, sinkage: false };
+        for sinkage in [false, true] {
+            layout.sinkage = sinkage;
+            let mut writer = TimeseriesWriter::create(&path).unwrap();
+            writer.start(&layout).unwrap();
+            let mut expected = format!("{}\n", timeseries_header(&layout));
+            for n in 0..rows {
+                let s = snapshot(n);
+                writer.record(&s).unwrap();
+                let mut line = String::new();
+                for_each_value(&s, sinkage, |index, value| {
+                    if index > 0 {
+                        line.push(',');
+                    }
+                    push_number(&mut line, value);
+                });
+                expected.push_str(&line);
+                expected.push('\n');
+            }
+            assert!(!path.exists(), "not visible before finish");
+            writer.finish().unwrap();
+            assert_eq!(std::fs::read_to_string(&path).unwrap(), expected, "sinkage {sinkage}");
+            std::fs::remove_file(&path).unwrap();
         }
-        assert!(!path.exists(), "not visible before finish");
-        writer.finish().unwrap();
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), expected);
         // An interrupted run: dropped before finish, it leaves neither file nor temporary.
-        std::fs::remove_file(&path).unwrap();
         let mut writer = TimeseriesWriter::create(&path).unwrap();
         writer.start(&layout).unwrap();
         for n in 0..rows {
