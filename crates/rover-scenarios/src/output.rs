@@ -65,7 +65,7 @@ impl AtomicFile {
     }
 
     /// Asks for the data written so far to be synced ahead on a thread of its own
-    /// ([`SyncAhead`]), so that [`AtomicFile::commit`]'s sync is left only the rest: a long
+    /// (`sync_ahead.rs`), so that [`AtomicFile::commit`]'s sync is left only the rest: a long
     /// file's sync then overlaps the writing instead of following it. Never blocks.
     pub fn sync_ahead(&mut self) {
         let handed_over = self.written - self.writer.buffer().len() as u64;
