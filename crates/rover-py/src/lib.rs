@@ -542,9 +542,7 @@ fn calibrate_wheel_table(
             return Err(PyValueError::new_err(format!("{name}: must be finite and greater than 0, got {value}")));
         }
     }
-    if starts == 0 {
-        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
-    }
+    at_least_one_start(starts)?;
     let models: Vec<String> = match (model, &compare) {
         (Some(m), None) => vec![m],
         (None, Some(list)) if !list.is_empty() => list.clone(),
@@ -552,7 +550,6 @@ fn calibrate_wheel_table(
     };
     let free = bounds_in_order(free)?;
     let fix = values_in_order(fix)?;
-    let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
     let text = py
         .detach(|| -> Result<String, rover_calibrate::CalibrateError> {
             let table = WheelTable::read(&path)?;
@@ -575,22 +572,18 @@ fn calibrate_wheel_table(
                 let spec = TyreFitSpec::new(m, &free, &fix, fitted.has_lateral)?;
                 fits.push(fit_tyre(&spec, &fitted, holdout.as_ref(), &options)?);
             }
-            let json = |e: serde_json::Error| rover_calibrate::CalibrateError::Invalid {
-                what: "result".into(),
-                message: e.to_string(),
-            };
             let value = if compare.is_some() {
                 let mut map = serde_json::Map::new();
                 for f in &fits {
-                    map.insert(f.spec.model.clone(), tyre_fit_value(f).map_err(json)?);
+                    map.insert(f.spec.model.clone(), tyre_fit_value(f).map_err(result_error)?);
                 }
                 serde_json::json!({ "fits": map, "ranking": rank(&fits) })
             } else {
-                tyre_fit_value(&fits[0]).map_err(json)?
+                tyre_fit_value(&fits[0]).map_err(result_error)?
             };
-            serde_json::to_string(&value).map_err(json)
+            serde_json::to_string(&value).map_err(result_error)
         })
-        .map_err(error)?;
+        .map_err(calibrate_error)?;
     Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
 }
 
@@ -615,14 +608,11 @@ fn calibrate_log(
     starts: usize,
 ) -> PyResult<Py<PyAny>> {
     use rover_calibrate::{DriveLog, FitOptions, drive_log::free_fields, fit_log};
-    if starts == 0 {
-        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
-    }
+    at_least_one_start(starts)?;
     let kind = friction_kind(friction)?;
     let free = bounds_in_order(Some(free))?;
     let sigma = values_in_order(sigma)?;
     let base = scenario.inner.clone();
-    let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
     let (text, fitted) = py
         .detach(|| -> Result<(String, rover_scenarios::Scenario), rover_calibrate::CalibrateError> {
             let (fields, bounds) = free_fields(&base, kind, &free)?;
@@ -633,19 +623,18 @@ fn calibrate_log(
             }
             let options = FitOptions { starts, seed, ..FitOptions::default() };
             let result = fit_log(&fields, &log, kind, &bounds, &options)?;
-            let json = |e: serde_json::Error| rover_calibrate::CalibrateError::Invalid {
-                what: "result".into(),
-                message: e.to_string(),
-            };
-            let mut value = fit_value(&result.fit).map_err(json)?;
+            let mut value = fit_value(&result.fit).map_err(result_error)?;
             if let serde_json::Value::Object(map) = &mut value {
-                map.insert("channels".into(), serde_json::to_value(&result.channels).map_err(json)?);
-                map.insert("replay_failure".into(), serde_json::to_value(&result.simulated.failure).map_err(json)?);
+                map.insert("channels".into(), serde_json::to_value(&result.channels).map_err(result_error)?);
+                map.insert(
+                    "replay_failure".into(),
+                    serde_json::to_value(&result.simulated.failure).map_err(result_error)?,
+                );
                 map.insert("logged_rows".into(), serde_json::Value::from(log.times.len()));
             }
-            Ok((serde_json::to_string(&value).map_err(json)?, result.scenario))
+            Ok((serde_json::to_string(&value).map_err(result_error)?, result.scenario))
         })
-        .map_err(error)?;
+        .map_err(calibrate_error)?;
     let dict = py.import("json")?.call_method1("loads", (text,))?.cast_into::<PyDict>()?;
     dict.set_item("scenario", Scenario { inner: fitted })?;
     Ok(dict.into_any().unbind())
@@ -673,9 +662,7 @@ fn calibrate_soil_table(
     starts: usize,
 ) -> PyResult<Py<PyAny>> {
     use rover_calibrate::{FitOptions, SoilFitSpec, WheelTable, fit_soil};
-    if starts == 0 {
-        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
-    }
+    at_least_one_start(starts)?;
     let free = bounds_in_order(free)?;
     let fix = values_in_order(fix)?;
     let sigma = values_in_order(sigma)?;
@@ -683,25 +670,39 @@ fn calibrate_soil_table(
         return Err(PyValueError::new_err(format!("--sigma {name}: must be finite and greater than 0, got {value}")));
     }
     let wheel = rover_terramechanics::SoilWheel { radius, width, grouser_height: 0.0, grouser_count: 0 };
-    let error = |e: rover_calibrate::CalibrateError| PyValueError::new_err(e.to_string());
     let text = py
         .detach(|| -> Result<String, rover_calibrate::CalibrateError> {
             let spec = SoilFitSpec::new(soil, &free, &fix, wheel, 9.81)?;
             let table = WheelTable::read(&path)?;
             let result = fit_soil(&spec, &table, &sigma, &FitOptions { starts, seed, ..FitOptions::default() })?;
-            let json = |e: serde_json::Error| rover_calibrate::CalibrateError::Invalid {
-                what: "result".into(),
-                message: e.to_string(),
-            };
-            let mut value = fit_value(&result.fit).map_err(json)?;
+            let mut value = fit_value(&result.fit).map_err(result_error)?;
             if let serde_json::Value::Object(map) = &mut value {
-                map.insert("channels".into(), serde_json::to_value(&result.channels).map_err(json)?);
-                map.insert("soil".into(), serde_json::to_value(result.soil).map_err(json)?);
+                map.insert("channels".into(), serde_json::to_value(&result.channels).map_err(result_error)?);
+                map.insert("soil".into(), serde_json::to_value(result.soil).map_err(result_error)?);
             }
-            serde_json::to_string(&value).map_err(json)
+            serde_json::to_string(&value).map_err(result_error)
         })
-        .map_err(error)?;
+        .map_err(calibrate_error)?;
     Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+}
+
+/// The multi-start count of a fit, which must start somewhere.
+fn at_least_one_start(starts: usize) -> PyResult<()> {
+    if starts == 0 {
+        return Err(PyValueError::new_err("starts: must be at least 1, got 0"));
+    }
+    Ok(())
+}
+
+/// A calibration's error, raised as `ValueError` with its message (file, row and column,
+/// or the key path).
+fn calibrate_error(e: rover_calibrate::CalibrateError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A fit's result that could not be written as JSON.
+fn result_error(e: serde_json::Error) -> rover_calibrate::CalibrateError {
+    rover_calibrate::CalibrateError::Invalid { what: "result".into(), message: e.to_string() }
 }
 
 #[pymodule]
