@@ -7,7 +7,7 @@ use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use rover_sim::Snapshot;
+use rover_sim::{Snapshot, WheelSnapshot};
 use tempfile::NamedTempFile;
 
 use crate::ScenarioError;
@@ -307,18 +307,39 @@ fn ends_halfway(text: &str, (t, q): (u64, i32)) -> bool {
     last == q && (digits == t / 2 || digits == t / 2 + 1)
 }
 
+/// The body's block of a row of `timeseries.csv`, in the order of [`BODY_COLUMNS`].
+fn body_values(s: &Snapshot) -> [f64; BODY_COLUMNS.len()] {
+    let [x, y, z, phi, theta, psi] = s.eta;
+    let [u, v, w, p, q, r] = s.nu;
+    [s.t, x, y, z, phi, theta, psi, u, v, w, p, q, r]
+}
+
+/// A wheel's block of a row of `timeseries.csv`, in the order of [`WHEEL_COLUMNS`].
+fn wheel_values(w: &WheelSnapshot) -> [f64; WHEEL_COLUMNS.len()] {
+    let c = &w.contact;
+    [w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y, c.load]
+}
+
 /// Calls `f` with each value of `s`'s row of `timeseries.csv` and its column's index, in the
-/// order of [`timeseries_header`]: the one definition of a row, for the file and for
-/// [`TimeseriesColumns`].
+/// order of [`timeseries_header`]: the one definition of a row (with [`extend_row`], which
+/// copies the same blocks), for the file and for [`TimeseriesColumns`].
 pub fn for_each_value(s: &Snapshot, sinkage: bool, mut f: impl FnMut(usize, f64)) {
-    let body = std::iter::once(s.t).chain(s.eta.iter().copied()).chain(s.nu.iter().copied());
-    let wheels = s.wheels.iter().flat_map(|w| {
-        let c = &w.contact;
-        [w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y, c.load]
-    });
+    let wheels = s.wheels.iter().flat_map(wheel_values);
     let sinkages = s.wheels.iter().map(|w| w.contact.sinkage).take(if sinkage { s.wheels.len() } else { 0 });
-    for (index, value) in body.chain(wheels).chain(sinkages).enumerate() {
+    for (index, value) in body_values(s).into_iter().chain(wheels).chain(sinkages).enumerate() {
         f(index, value);
+    }
+}
+
+/// Appends `s`'s row of `timeseries.csv` to `out`, the values of [`for_each_value`] copied
+/// in blocks: the run's thread does this for every row of the file, so it is kept short.
+pub(crate) fn extend_row(s: &Snapshot, sinkage: bool, out: &mut Vec<f64>) {
+    out.extend_from_slice(&body_values(s));
+    for w in &s.wheels {
+        out.extend_from_slice(&wheel_values(w));
+    }
+    if sinkage {
+        out.extend(s.wheels.iter().map(|w| w.contact.sinkage));
     }
 }
 

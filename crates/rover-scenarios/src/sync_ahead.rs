@@ -1,8 +1,9 @@
 //! Syncing a long file's data to disk while it is still being written: the writer asks
-//! after every few MiB, a thread of its own syncs, and the sync that makes the final rename
-//! safe is left only the last part and the file's metadata. On the 2-core VM the sync of a
-//! 4 MB time series written at once took 5 to 7 ms after the last write; synced ahead, it
-//! overlaps the formatting (docs/performance.md, "Writing the time series").
+//! after every MiB, a thread of its own syncs, and the sync that makes the final rename
+//! safe is left only the last part and the file's metadata. On the 2-core VM the final sync
+//! of a 4 MB time series took 4 to 10 ms after the last write, and under 1 ms synced ahead,
+//! the syncs ahead overlapping the formatting (docs/performance.md, "Writing the time
+//! series").
 
 use std::fs::File;
 use std::io;

@@ -14,7 +14,7 @@ use std::thread::JoinHandle;
 use rover_sim::Snapshot;
 
 use crate::ScenarioError;
-use crate::output::{AtomicFile, RowLayout, io_error, push_number, timeseries_header};
+use crate::output::{AtomicFile, RowLayout, extend_row, io_error, push_number, timeseries_header};
 use crate::run::RunObserver;
 
 /// Rows per batch handed to the writer: large enough that the hand-over costs nothing
@@ -130,22 +130,7 @@ impl RunObserver for TimeseriesWriter {
     }
 
     fn record(&mut self, s: &Snapshot) -> Result<(), ScenarioError> {
-        // The values of `for_each_value`, in its order, copied in blocks: the run's thread
-        // does this for every row, so it is kept short (the test below checks the order).
-        let batch = &mut self.batch;
-        batch.push(s.t);
-        batch.extend_from_slice(&s.eta);
-        batch.extend_from_slice(&s.nu);
-        for w in &s.wheels {
-            let c = &w.contact;
-            batch.extend_from_slice(&[
-                w.voltage, w.current, w.omega, c.u_wc, c.v_wc, c.u_tan, c.slip_x, c.slip_y, c.force_x, c.force_y,
-                c.load,
-            ]);
-        }
-        if self.sinkage {
-            batch.extend(s.wheels.iter().map(|w| w.contact.sinkage));
-        }
+        extend_row(s, self.sinkage, &mut self.batch);
         if self.batch.len() >= BATCH_ROWS * self.columns {
             self.send_batch()?;
         }
