@@ -321,7 +321,7 @@ fn wheel_values(w: &WheelSnapshot) -> [f64; WHEEL_COLUMNS.len()] {
 }
 
 /// Calls `f` with each value of `s`'s row of `timeseries.csv` and its column's index, in the
-/// order of [`timeseries_header`]: the one definition of a row (with [`extend_row`], which
+/// order of [`timeseries_header`]: the one definition of a row (with `extend_row`, which
 /// copies the same blocks), for the file and for [`TimeseriesColumns`].
 pub fn for_each_value(s: &Snapshot, sinkage: bool, mut f: impl FnMut(usize, f64)) {
     let wheels = s.wheels.iter().flat_map(wheel_values);
