@@ -57,6 +57,13 @@ pub trait Actuator: Send + Sync + Debug {
         StateOutputs { speed: true, current: true }
     }
 
+    /// This actuator as the built-in [`DcMotor`](crate::DcMotor), if it is one: a rover
+    /// whose motors all are calls their methods directly in its right-hand side, where they
+    /// inline, instead of several calls through `dyn Actuator` per wheel and evaluation.
+    fn as_dc_motor(&self) -> Option<&crate::DcMotor> {
+        None
+    }
+
     /// [`Actuator::omega`], [`Actuator::current`] and [`Actuator::supply_power`] at once:
     /// the rover needs all three from every actuator at every evaluation, and one call
     /// lets an implementation share the work (the saturated voltage, the current).

@@ -150,6 +150,7 @@ impl Actuator for DcMotor {
         }
     }
 
+    #[inline]
     fn rotor_inertia(&self) -> f64 {
         self.params.inertia
     }
@@ -179,11 +180,16 @@ impl Actuator for DcMotor {
         StateOutputs { speed: s == 0, current: s == 1 || !self.has_inductance() }
     }
 
+    fn as_dc_motor(&self) -> Option<&DcMotor> {
+        Some(self)
+    }
+
     /// With inductance the current is a state; without, it is `(V - Ke omega) / R`.
     fn hints(&self) -> ActuatorHints {
         ActuatorHints { outputs_ignore_voltage: self.has_inductance() }
     }
 
+    #[inline]
     fn outputs(&self, state: &[f64], voltage: f64) -> ActuatorOutputs {
         let applied = self.applied_voltage(voltage);
         let omega = state[0];
@@ -201,6 +207,7 @@ impl Actuator for DcMotor {
         self.shaft_torque(state[0], self.current(state, voltage))
     }
 
+    #[inline]
     fn derivatives(&self, state: &[f64], voltage: f64, load_torque: f64, derivative: &mut [f64]) {
         let p = &self.params;
         let omega = state[0];

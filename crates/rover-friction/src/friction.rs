@@ -109,6 +109,12 @@ pub struct FrictionReads {
     /// model's wheel-spin balance). If not, the simulator takes the Jacobian columns of
     /// states that enter only the currents from the actuators alone.
     pub motor_current: bool,
+    /// With `motor_current`: the model reads the motors only through the sum of
+    /// [`FrictionInput::drive_torque`] (the wheel-spin balance's pitch moment), never
+    /// [`FrictionInput::motor_current`] itself nor one wheel's torque apart from the others.
+    /// The simulator then takes the Jacobian columns of the states that enter only the
+    /// currents from one evaluation under a perturbed sum, instead of one per state.
+    pub drive_torque_sum_only: bool,
     /// The model reads [`FrictionInput::position`] and [`FrictionInput::heading`] (a ground
     /// that varies from place to place). If not, and the terrain is uniform, the position
     /// never feeds back.
@@ -117,7 +123,7 @@ pub struct FrictionReads {
 
 impl FrictionReads {
     /// Everything: the safe declaration.
-    pub const ALL: Self = Self { motor_current: true, position: true };
+    pub const ALL: Self = Self { motor_current: true, drive_torque_sum_only: false, position: true };
 }
 
 /// A model of the wheel-ground interaction: from body and wheel state to the body

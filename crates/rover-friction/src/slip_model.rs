@@ -516,9 +516,11 @@ impl Friction for SlipFriction {
     }
 
     /// Forces come from slip and load; the loads read the motors' drive torques (hence
-    /// their currents) when the balance holds the wheels' spin.
+    /// their currents) when the balance holds the wheels' spin, and only their sum
+    /// (`load_transfer::Spin`).
     fn reads(&self) -> FrictionReads {
-        FrictionReads { motor_current: self.params.load_balance == LoadBalance::WithWheelSpin, position: false }
+        let with_spin = self.params.load_balance == LoadBalance::WithWheelSpin;
+        FrictionReads { motor_current: with_spin, drive_torque_sum_only: with_spin, position: false }
     }
 
     fn initial_state(&self, state: &mut [f64]) {

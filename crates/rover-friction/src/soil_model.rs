@@ -366,6 +366,8 @@ impl Friction for SoilFriction {
     fn reads(&self) -> FrictionReads {
         FrictionReads {
             motor_current: self.params.load_balance == LoadBalance::WithWheelSpin,
+            // The wheel-spin balance reads the drive torques' sum alone (`Spin`).
+            drive_torque_sum_only: self.params.load_balance == LoadBalance::WithWheelSpin,
             position: self.reads_position,
         }
     }

@@ -115,7 +115,7 @@ impl Friction for TorqueFriction {
 
     /// The push is the motor current's; the ground is the same everywhere.
     fn reads(&self) -> FrictionReads {
-        FrictionReads { motor_current: true, position: false }
+        FrictionReads { motor_current: true, drive_torque_sum_only: false, position: false }
     }
 
     fn tyre_description(&self) -> String {

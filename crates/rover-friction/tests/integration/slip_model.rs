@@ -186,6 +186,39 @@ proptest! {
     }
 
     #[test]
+    fn the_drive_torques_enter_only_through_their_sum(
+        s in state(), torques in proptest::array::uniform4(-0.5..0.5f64),
+    ) {
+        // The model declares it reads the motors only through the drive torques' sum (the
+        // wheel-spin balance's pitch moment), so the simulator differences that sum once for
+        // every wheel's current: torques moved between wheels with the sum kept give the same
+        // output, bit for bit; another sum moves the loads.
+        let model = model();
+        prop_assert!(model.reads().drive_torque_sum_only);
+        let with_torques = |drive_torque: &[f64]| {
+            let mut out = FrictionOutput::with_wheels(4);
+            let input = FrictionInput {
+                position: [0.0; 2],
+                heading: 0.0,
+                u: s.u, v: s.v, r: s.r, supported_weight: s.weight, wheel_speed: &s.omega,
+                motor_current: &[0.0; 4], drive_torque, spin_momentum: 0.0,
+            };
+            model.evaluate(&input, &[], &mut [], &mut out);
+            out
+        };
+        let bits = |o: &FrictionOutput| {
+            let mut b = vec![o.force_x.to_bits(), o.force_y.to_bits(), o.moment_z.to_bits()];
+            b.extend(o.wheels.iter().flat_map(|w| [w.load_torque.to_bits(), w.load.to_bits(), w.force_x.to_bits()]));
+            b
+        };
+        let [a, b, c, d] = torques;
+        let given = with_torques(&torques);
+        prop_assert_eq!(bits(&given), bits(&with_torques(&[a + b, 0.0, c, d])));
+        let more = with_torques(&[a + 1.0, b, c, d]);
+        prop_assert!(more.wheels.iter().zip(&given.wheels).any(|(m, g)| m.load.to_bits() != g.load.to_bits()));
+    }
+
+    #[test]
     fn mirror_symmetry(s in state()) {
         // The rover and the ground are symmetric about the x-z plane: mirroring
         // the motion (v -> -v, r -> -r, left and right wheel speeds swapped) must

@@ -182,7 +182,9 @@ fn the_papers_options_reproduce_the_papers_formulation_bit_for_bit() {
         assert_eq!(summary.supply_energy_j.to_bits(), f64::to_bits(energy), "{name}: {}", summary.supply_energy_j);
         assert_eq!(summary.final_state.x.to_bits(), f64::to_bits(x), "{name}: {}", summary.final_state.x);
         assert_eq!(summary.final_state.y.to_bits(), f64::to_bits(y), "{name}: {}", summary.final_state.y);
-        assert_eq!(summary.rhs_evals, evaluations, "{name}");
+        // The cost may only fall: the Jacobian columns the rover gives itself since then
+        // (the heading's on level ground, the actuators') take no evaluation.
+        assert!(summary.rhs_evals <= evaluations, "{name}: {} evaluations", summary.rhs_evals);
     }
 }
 

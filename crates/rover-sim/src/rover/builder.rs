@@ -96,6 +96,13 @@ impl RoverBuilder {
         }
         let largest_actuator = actuator_ranges.iter().map(|(start, end)| end - start).max().unwrap_or(0);
         let friction_offset = offset;
+        let dc_motors: Vec<DcMotor> = self.wheels.iter().filter_map(|w| w.motor.as_dc_motor().copied()).collect();
+        let dc_motors = if dc_motors.len() == self.wheels.len() { dc_motors } else { Vec::new() };
+        let level = self.terrain.is_uniform() && {
+            let up = self.terrain.up_normal(0.0, 0.0);
+            // Exactly vertical: only then is the attitude zero, bit for bit, at every heading.
+            up.x.abs() == 0.0 && up.y.abs() == 0.0 && up.z.to_bits() == (-1.0_f64).to_bits()
+        };
         let dim = offset + friction.state_len();
         let n = self.wheels.len();
         let mass_matrix = self.body.mass_matrix();
@@ -109,9 +116,11 @@ impl RoverBuilder {
             gravity: self.gravity,
             cog_height: self.cog_height,
             wheels: self.wheels,
+            dc_motors,
             friction,
             terrain: self.terrain,
             actuator_ranges,
+            level,
             friction_offset,
             dim,
             free_mass_inverse,
@@ -127,6 +136,11 @@ impl RoverBuilder {
             scratch: vec![0.0; dim],
             actuator_probe: vec![0.0; 2 * largest_actuator],
             last: LastEvaluation { valid: false, state: vec![0.0; dim], derivative: vec![0.0; dim] },
+            torque_response: TorqueResponse {
+                valid: false,
+                derivative: vec![0.0; dim],
+                contact: FrictionOutput::with_wheels(n),
+            },
             evaluations: 0,
             input_generation: 0,
         })

@@ -8,13 +8,13 @@ mod last_evaluation;
 mod rhs;
 
 use nalgebra::{Matrix3, Vector3, Vector6};
-use rover_actuator::Actuator;
+use rover_actuator::{Actuator, DcMotor};
 use rover_dynamics::frames::{EulerTrig, PITCH_SINGULARITY_MARGIN};
 use rover_dynamics::{Damping, FlatTerrain, RigidBody, STANDARD_GRAVITY, Terrain, gravity_restoring_trig};
 use rover_friction::{Friction, FrictionInput, FrictionOutput, WheelGeometry};
 
 pub use builder::RoverBuilder;
-use last_evaluation::LastEvaluation;
+use last_evaluation::{LastEvaluation, TorqueResponse};
 
 use crate::SimError;
 use crate::error::check;
@@ -65,10 +65,16 @@ pub struct Rover {
     gravity: f64,
     cog_height: f64,
     wheels: Vec<Wheel>,
+    /// Every wheel's motor when all are [`DcMotor`]s (else empty), for the right-hand side
+    /// to call directly ([`Actuator::as_dc_motor`]).
+    dc_motors: Vec<DcMotor>,
     friction: Box<dyn Friction>,
     terrain: Box<dyn Terrain>,
     /// `(start, end)` of each wheel's actuator states in the state vector.
     actuator_ranges: Vec<(usize, usize)>,
+    /// Whether the terrain is level everywhere (uniform with a vertical normal): the
+    /// attitude is then zero whatever the heading.
+    level: bool,
     friction_offset: usize,
     dim: usize,
     free_mass_inverse: Matrix3<f64>,
@@ -81,6 +87,8 @@ pub struct Rover {
     /// A probe state and its derivative for one actuator ([`OdeSystem::jacobian_column`]).
     actuator_probe: Vec<f64>,
     last: LastEvaluation,
+    /// The rows' response to the drive torques' sum at the last evaluation's state.
+    torque_response: TorqueResponse,
     evaluations: u64,
     /// Counts the voltage changes ([`OdeSystem::input_generation`]).
     input_generation: u64,
@@ -150,6 +158,7 @@ impl Rover {
         let changed = self.voltages.iter().zip(voltages).any(|(a, b)| a.to_bits() != b.to_bits());
         self.voltages.copy_from_slice(voltages);
         self.input_generation += u64::from(changed);
+        self.torque_response.valid &= !changed;
         if changed && self.last.valid {
             // The friction model sees speeds and currents, not voltages: when no actuator
             // output depends on the voltage, only the actuators' rows of the last
@@ -182,9 +191,12 @@ impl Rover {
     /// The actuators' rows of `f` at `state`, under the current voltages and the load
     /// torques of the stored contact.
     fn actuator_derivatives(&self, state: &[f64], derivative: &mut [f64]) {
-        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
-            let load = self.contact.wheels[k].load_torque;
-            wheel.motor.derivatives(&state[start..end], self.voltages[k], load, &mut derivative[start..end]);
+        if self.dc_motors.is_empty() {
+            let motors = self.wheels.iter().map(|w| w.motor.as_ref());
+            motor_derivatives(motors, &self.actuator_ranges, state, &self.voltages, &self.contact, derivative);
+        } else {
+            let motors = self.dc_motors.iter();
+            motor_derivatives(motors, &self.actuator_ranges, state, &self.voltages, &self.contact, derivative);
         }
     }
 
@@ -331,6 +343,23 @@ impl Rover {
             })
             .sum();
         body + wheels - m * self.gravity * kin.eta[2]
+    }
+}
+
+/// Every actuator's derivatives at `state` under `voltages` and the load torques of
+/// `contact`. Generic so that the rover's DC motors get a copy in which their methods inline.
+#[inline]
+fn motor_derivatives<'a, M: Actuator + ?Sized + 'a>(
+    motors: impl Iterator<Item = &'a M>,
+    ranges: &[(usize, usize)],
+    state: &[f64],
+    voltages: &[f64],
+    contact: &FrictionOutput,
+    derivative: &mut [f64],
+) {
+    for (k, (motor, &(start, end))) in motors.zip(ranges).enumerate() {
+        let load = contact.wheels[k].load_torque;
+        motor.derivatives(&state[start..end], voltages[k], load, &mut derivative[start..end]);
     }
 }
 

@@ -21,17 +21,43 @@ impl OdeSystem for Rover {
             || (self.terrain.is_uniform() && !self.friction.reads().position && (i == index::X || i == index::Y))
     }
 
-    /// A state of wheel `k`'s actuator that enters neither its speed nor, when the friction
-    /// model reads currents, its current moves only that actuator's derivatives and the
-    /// supplied power: its column is differenced on the actuator alone, with the load
-    /// torque of the evaluation at `x`, the step of the integrators' own differences.
+    /// A state of wheel `k`'s actuator that does not enter its speed: when it does not
+    /// enter its current either, or the friction model does not read the currents, it moves
+    /// only that actuator's derivatives and the supplied power, and its column is
+    /// differenced on the actuator alone, with the load torques of the evaluation at `x`
+    /// and the step of the integrators' own differences. When it enters the current and
+    /// the model reads the motors only through the sum of the drive torques
+    /// ([`rover_friction::FrictionReads::drive_torque_sum_only`]), the column adds the
+    /// change of that sum times the response of every row to the sum, one evaluation
+    /// shared by the columns of every wheel.
+    ///
+    /// On level uniform ground, with a friction model that does not read the position and
+    /// heading, the heading only turns the body velocity into the Earth frame: its column is
+    /// the forward difference of `(x_dot, y_dot)` alone, every other row being unchanged bit
+    /// for bit. The same step and operations as the integrators' difference of the whole
+    /// right-hand side, so the same bits, without an evaluation.
     fn jacobian_column(&mut self, t: f64, x: &[f64], j: usize, column: &mut [f64]) -> Result<bool, SimError> {
+        if j == index::PSI {
+            if !self.level || self.friction.reads().position {
+                return Ok(false);
+            }
+            self.evaluate_at(t, x)?;
+            let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
+            let turned = self.terrain.euler_trig(x[index::X], x[index::Y], x[j] + delta).rotation_body_to_earth();
+            let (u, v) = (x[index::U], x[index::V]);
+            column.fill(0.0);
+            column[index::X] = (turned[(0, 0)] * u + turned[(0, 1)] * v - self.last.derivative[index::X]) / delta;
+            column[index::Y] = (turned[(1, 0)] * u + turned[(1, 1)] * v - self.last.derivative[index::Y]) / delta;
+            return Ok(true);
+        }
         let Some(k) = self.actuator_ranges.iter().position(|&(start, end)| (start..end).contains(&j)) else {
             return Ok(false);
         };
         let (start, end) = self.actuator_ranges[k];
         let enters = self.wheels[k].motor.state_enters(j - start);
-        if enters.speed || (enters.current && self.friction.reads().motor_current) {
+        let reads = self.friction.reads();
+        let through_torque_sum = enters.current && reads.motor_current;
+        if enters.speed || (through_torque_sum && !reads.drive_torque_sum_only) {
             return Ok(false);
         }
         self.evaluate_at(t, x)?;
@@ -50,6 +76,14 @@ impl OdeSystem for Rover {
         }
         let power = |state: &[f64]| motor.outputs(state, voltage).supply_power;
         column[index::ENERGY] = (power(probe) - power(&x[start..end])) / delta;
+        if through_torque_sum {
+            let torque = |state: &[f64]| motor.outputs(state, voltage).drive_torque;
+            let torque_per_state = (torque(probe) - torque(&x[start..end])) / delta;
+            self.torque_sum_response(t, x)?;
+            for (c, &response) in column.iter_mut().zip(&self.torque_response.derivative) {
+                *c += response * torque_per_state;
+            }
+        }
         Ok(true)
     }
 
@@ -60,23 +94,38 @@ impl OdeSystem for Rover {
         }
         // Until this evaluation succeeds, `contact` no longer describes the stored state.
         self.last.valid = false;
+        self.torque_response.valid = false;
         self.evaluations += 1;
+        self.derivative(t, x, dx, 0.0)?;
+        copy_short(&mut self.last.state, x);
+        copy_short(&mut self.last.derivative, dx);
+        self.last.valid = true;
+        Ok(())
+    }
+}
+
+impl Rover {
+    /// `dx = f(t, x)` into `dx`, the contact into `self.contact`, with `torque_offset`
+    /// added to the drive torques the friction model reads (to wheel 1's, which changes
+    /// their sum by it).
+    fn derivative(&mut self, t: f64, x: &[f64], dx: &mut [f64], torque_offset: f64) -> Result<(), SimError> {
         let (psi, u, v, r) = (x[index::PSI], x[index::U], x[index::V], x[index::R]);
         let trig = self.terrain.euler_trig(x[index::X], x[index::Y], psi);
         if trig.cos_theta.is_nan() || trig.cos_theta.abs() < PITCH_SINGULARITY_MARGIN {
             return Err(SimError::PitchLimit { time: t, theta_deg: trig.theta().to_degrees() });
         }
 
-        let (mut power, mut spin_momentum) = (0.0, 0.0);
-        for (k, (wheel, &(start, end))) in self.wheels.iter().zip(&self.actuator_ranges).enumerate() {
-            let outputs = wheel.motor.outputs(&x[start..end], self.voltages[k]);
-            self.actuated.wheel_speed[k] = outputs.omega;
-            self.actuated.motor_current[k] = outputs.current;
-            self.actuated.drive_torque[k] = outputs.drive_torque;
-            spin_momentum += wheel.motor.rotor_inertia() * outputs.omega;
-            power += outputs.supply_power;
+        let power = if self.dc_motors.is_empty() {
+            let motors = self.wheels.iter().map(|w| w.motor.as_ref());
+            actuate(motors, &self.actuator_ranges, x, &self.voltages, &mut self.actuated)
+        } else {
+            actuate(self.dc_motors.iter(), &self.actuator_ranges, x, &self.voltages, &mut self.actuated)
+        };
+        if torque_offset != 0.0
+            && let Some(first) = self.actuated.drive_torque.first_mut()
+        {
+            *first += torque_offset;
         }
-        self.actuated.spin_momentum = spin_momentum;
 
         let m = self.body.mass();
         let input = friction_input(x, self.supported_weight(&trig), &self.actuated);
@@ -105,11 +154,62 @@ impl OdeSystem for Rover {
         dx[index::ENERGY] = power;
 
         self.actuator_derivatives(x, dx);
-        copy_short(&mut self.last.state, x);
-        copy_short(&mut self.last.derivative, dx);
-        self.last.valid = true;
         Ok(())
     }
+
+    /// Makes `torque_response` the change of every row of `f` at `x` per unit change of
+    /// the drive torques' sum the friction model reads, by a forward difference (one
+    /// evaluation, into a contact of its own, so that the evaluation at `x` stays the last).
+    fn torque_sum_response(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        if self.torque_response.valid {
+            return Ok(());
+        }
+        let first = self.actuated.drive_torque.first().copied().unwrap_or(0.0);
+        let sum: f64 = self.actuated.drive_torque.iter().sum();
+        let delta = f64::EPSILON.sqrt() * sum.abs().max(1e-2);
+        let mut moved = std::mem::take(&mut self.torque_response.derivative);
+        std::mem::swap(&mut self.contact, &mut self.torque_response.contact);
+        let complete = self.contact_complete;
+        self.evaluations += 1;
+        let result = self.derivative(t, x, &mut moved, delta);
+        // The evaluation at `x` is the last one again: its contact, and its actuators'
+        // outputs (the same bits, but for the torque moved).
+        std::mem::swap(&mut self.contact, &mut self.torque_response.contact);
+        self.contact_complete = complete;
+        if let Some(torque) = self.actuated.drive_torque.first_mut() {
+            *torque = first;
+        }
+        for (m, &at_x) in moved.iter_mut().zip(&self.last.derivative) {
+            *m = (*m - at_x) / delta;
+        }
+        self.torque_response.derivative = moved;
+        result?;
+        self.torque_response.valid = true;
+        Ok(())
+    }
+}
+
+/// The actuators' outputs at `x` under `voltages` into `wheels`; returns the supplied power.
+/// Generic so that the rover's DC motors get a copy in which their methods inline.
+#[inline]
+fn actuate<'a, M: Actuator + ?Sized + 'a>(
+    motors: impl Iterator<Item = &'a M>,
+    ranges: &[(usize, usize)],
+    x: &[f64],
+    voltages: &[f64],
+    wheels: &mut ActuatedWheels,
+) -> f64 {
+    let (mut power, mut spin_momentum) = (0.0, 0.0);
+    for (k, (motor, &(start, end))) in motors.zip(ranges).enumerate() {
+        let outputs = motor.outputs(&x[start..end], voltages[k]);
+        wheels.wheel_speed[k] = outputs.omega;
+        wheels.motor_current[k] = outputs.current;
+        wheels.drive_torque[k] = outputs.drive_torque;
+        spin_momentum += motor.rotor_inertia() * outputs.omega;
+        power += outputs.supply_power;
+    }
+    wheels.spin_momentum = spin_momentum;
+    power
 }
 
 /// `dst.copy_from_slice(src)` for a state-sized vector, in fixed blocks of four that the

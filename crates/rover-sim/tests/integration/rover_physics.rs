@@ -231,20 +231,52 @@ fn the_contact_is_complete_when_the_right_hand_side_skipped_the_detail() {
 }
 
 #[test]
+fn a_current_column_through_the_drive_torque_sum_is_the_full_difference() {
+    // With the balance that holds the wheels' spin, the slip model reads the currents
+    // through the drive torques' sum alone, so the rover takes every current's column from
+    // its motor plus one shared response to that sum. It must be the derivative of the
+    // whole right-hand side, here a central difference (error of order 1e-10 of the
+    // column): every row, the body's among them, within 1e-6 of the column's largest entry.
+    use rover_sim::OdeSystem;
+    let mut sim = simulation(rover(slip_friction(&layout()), None), stiff());
+    run_for(&mut sim, &[6.0, 5.0, 2.0, 3.0], 1.0);
+    let state = sim.state().to_vec();
+    let n = state.len();
+    let slip_rover = sim.rover_mut();
+    assert!(slip_rover.friction().reads().drive_torque_sum_only);
+    for k in 0..4 {
+        let current = slip_rover.actuator_state_range(k).start + 1;
+        let mut column = vec![f64::NAN; n];
+        slip_rover.rhs(0.0, &state, &mut vec![0.0; n]).unwrap();
+        assert!(slip_rover.jacobian_column(0.0, &state, current, &mut column).unwrap());
+        let delta = 1e-5 * state[current].abs().max(1e-2);
+        let at = |offset: f64, rover: &mut rover_sim::Rover| {
+            let mut moved = state.clone();
+            moved[current] += offset;
+            let mut f = vec![0.0; n];
+            rover.rhs(0.0, &moved, &mut f).unwrap();
+            f
+        };
+        let (ahead, behind) = (at(delta, slip_rover), at(-delta, slip_rover));
+        let full: Vec<f64> = ahead.iter().zip(&behind).map(|(a, b)| (a - b) / (2.0 * delta)).collect();
+        let largest = full.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            assert!((column[i] - full[i]).abs() <= 1e-6 * largest, "wheel {k}, row {i}: {} vs {}", column[i], full[i]);
+        }
+        // The torque moves load between the axles, so the body feels it.
+        assert!(full[index::U].abs() > 1e-9 * largest && column[index::U] != 0.0, "wheel {k}");
+    }
+}
+
+#[test]
 fn a_current_column_from_the_motor_alone_is_the_full_difference() {
     // With the paper's balance the slip model never reads the currents, so a current's
     // Jacobian column comes from its motor alone. It must be the forward difference of the
     // whole right-hand side: the same motor rows to the bit, zero wherever the whole rover
     // is unchanged, and the supplied power's slope. Speeds, and any state under a model
-    // that reads the currents (the torque model; the slip model whose balance holds the
-    // wheels' spin, through the drive torques), are left to the integrator.
+    // that reads the currents otherwise than through the drive torques' sum (the torque
+    // model), are left to the integrator.
     use rover_sim::OdeSystem;
-    let mut spinning = simulation(rover(slip_friction(&layout()), None), stiff());
-    run_for(&mut spinning, &[6.0, 5.0, 2.0, 3.0], 1.0);
-    let state = spinning.state().to_vec();
-    let current = spinning.rover_mut().actuator_state_range(0).start + 1;
-    let mut column = vec![f64::NAN; state.len()];
-    assert!(!spinning.rover_mut().jacobian_column(0.0, &state, current, &mut column).unwrap());
     let paper = SlipModelParams { load_balance: rover_friction::LoadBalance::Paper, ..SlipModelParams::default() };
     let mut sim = simulation(rover(slip_friction_with(&layout(), paper), None), stiff());
     run_for(&mut sim, &[6.0, 5.0, 2.0, 3.0], 1.0);
@@ -280,7 +312,10 @@ fn a_current_column_from_the_motor_alone_is_the_full_difference() {
     let state = torque.state().to_vec();
     let mut column = vec![0.0; n];
     for j in 0..n {
-        assert!(!torque.rover_mut().jacobian_column(0.0, &state, j, &mut column).unwrap(), "state {j}");
+        // Only the heading's on level ground, the rover's own for every model (see
+        // `the_heading_column_on_level_ground_is_the_full_difference_without_an_evaluation`).
+        let own = torque.rover_mut().jacobian_column(0.0, &state, j, &mut column).unwrap();
+        assert_eq!(own, j == index::PSI, "state {j}");
     }
 }
 
@@ -351,6 +386,47 @@ fn states_declared_inert_move_no_derivative() {
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&derivative), bits(&reference), "state {i}");
         }
+    }
+}
+
+#[test]
+fn the_heading_column_on_level_ground_is_the_full_difference_without_an_evaluation() {
+    // On level ground nothing but the Earth-frame velocity depends on the heading, so the
+    // rover differences those two rows alone: the column must be the integrators' forward
+    // difference of the whole right-hand side bit for bit (zero in every other row), and
+    // close to the derivative of the rotation, (-sin psi u - cos psi v, cos psi u - sin psi v).
+    // On a plane the heading sets the attitude, and the column is left to the integrator.
+    use rover_sim::OdeSystem;
+    for terrain in [None, Some(Box::new(InclinedPlane::new(0.3, 1.0).unwrap()) as Box<dyn rover_dynamics::Terrain>)] {
+        let level = terrain.is_none();
+        let mut sim = simulation(rover(slip_friction(&layout()), terrain), stiff());
+        run_for(&mut sim, &[6.0, 6.0, 3.0, 3.0], 1.5);
+        let state = sim.state().to_vec();
+        let n = state.len();
+        let rover = sim.rover_mut();
+        let mut column = vec![f64::NAN; n];
+        let evaluations = rover.evaluations();
+        assert_eq!(rover.jacobian_column(0.0, &state, index::PSI, &mut column).unwrap(), level);
+        if !level {
+            continue;
+        }
+        assert!(rover.evaluations() <= evaluations + 1, "at most the evaluation at the state itself");
+        let mut at_state = vec![0.0; n];
+        rover.rhs(0.0, &state, &mut at_state).unwrap();
+        let psi = state[index::PSI];
+        let delta = f64::EPSILON.sqrt() * psi.abs().max(1e-2);
+        let mut moved = state.clone();
+        moved[index::PSI] = psi + delta;
+        let mut turned = vec![0.0; n];
+        rover.rhs(0.0, &moved, &mut turned).unwrap();
+        for i in 0..n {
+            let full = (turned[i] - at_state[i]) / delta;
+            assert_eq!(column[i].to_bits(), full.to_bits(), "row {i}");
+        }
+        let (u, v) = (state[index::U], state[index::V]);
+        assert_relative_eq!(column[index::X], -psi.sin() * u - psi.cos() * v, max_relative = 1e-6);
+        assert_relative_eq!(column[index::Y], psi.cos() * u - psi.sin() * v, max_relative = 1e-6);
+        assert!(column[index::X].abs().max(column[index::Y].abs()) > 1e-3, "the rover moves");
     }
 }
 
