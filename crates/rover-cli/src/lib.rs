@@ -272,19 +272,29 @@ fn interrupted(out: &std::path::Path, resume_command: &str) -> ExitCode {
     ExitCode::from(INTERRUPTED)
 }
 
-/// The finished runs under `dir`: their summaries (`summary.json`, and a sweep's `runs/*.json`).
+/// The finished runs under `dir`: their summaries (`summary.json`), and the rows of the
+/// studies' journals and part files (where the paper job's sweeps keep theirs).
 fn finished_runs(dir: &std::path::Path) -> usize {
     let Ok(entries) = std::fs::read_dir(dir) else { return 0 };
-    let in_runs = dir.file_name().is_some_and(|n| n == "runs");
+    let in_parts = dir.file_name().is_some_and(|n| n == "parts");
     entries
         .filter_map(Result::ok)
         .map(|entry| {
             let path = entry.path();
             if path.is_dir() {
-                finished_runs(&path)
+                return finished_runs(&path);
+            }
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            let text = || std::fs::read_to_string(&path).unwrap_or_default();
+            if name == "summary.json" {
+                1
+            } else if name.ends_with(".journal") {
+                // A line per finished run below the study's hash.
+                text().lines().count().saturating_sub(1)
+            } else if in_parts && name.starts_with("part-") && name.ends_with(".json") {
+                serde_json::from_str::<rover_scenarios::monte_carlo::files::Part>(&text()).map_or(0, |p| p.rows.len())
             } else {
-                let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-                usize::from(name == "summary.json" || (in_runs && name.ends_with(".json")))
+                0
             }
         })
         .sum()

@@ -26,11 +26,15 @@ mod record;
 pub mod soil;
 mod validation;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rover_friction::TyreModel;
+use rover_scenarios::monte_carlo::files::{StudyOptions, StudyOutcome, merge, run_study, write_results};
+use rover_scenarios::monte_carlo::shard::Shard;
+use rover_scenarios::monte_carlo::{SampleRow, Study};
 use rover_scenarios::{
-    FrictionKind, RunSummary, Scenario, ScenarioError, SweepConfig, builtin, run_observed_to_dir, sweep,
+    Format, FrictionKind, RunSummary, SLOPE_PATH, Scenario, ScenarioError, SweepAxis, SweepConfig, builtin,
+    run_observed_to_dir,
 };
 
 pub use compare::{Comparison, run_compare};
@@ -108,6 +112,73 @@ fn with_papers_formulation(scenario: &Scenario) -> Scenario {
     paper
 }
 
+/// The slope axis (`environment.terrain.slope_deg`) of a built-in slope sweep.
+fn slope_axis(scenario: &mut Scenario) -> Option<&mut SweepAxis> {
+    match scenario.sweep.as_mut() {
+        Some(SweepConfig::Grid(axes)) => axes.iter_mut().find(|axis| axis.path == SLOPE_PATH),
+        _ => None,
+    }
+}
+
+/// One slope sweep of the paper job, planned: the grid study of its scenario with one model,
+/// the folder of its results, and how its progress lines name it.
+struct PaperSweep {
+    study: Study,
+    dir: PathBuf,
+    label: String,
+}
+
+impl PaperSweep {
+    /// Plans the sweep (every point checked).
+    fn plan(scenario: &Scenario, kind: FrictionKind, dir: PathBuf, label: String) -> Result<Self, ScenarioError> {
+        Ok(Self { study: Study::new(scenario, kind)?, dir, label })
+    }
+
+    /// Runs the sweep into its folder and gives each point's (slope, summary), by slope. The
+    /// folder holds the grid study's files (`sweep.csv`, `aggregate.json`) and its rows in
+    /// `parts/part-1-of-1.json` (the study run as its one shard): with `resume`, a finished
+    /// sweep is read back from there instead of run again, and an unfinished one continues
+    /// from its journal.
+    fn run(&self, resume: bool, progress: &dyn Progress) -> Result<Vec<(f64, RunSummary)>, ReportError> {
+        let advance = |sample: usize| {
+            let slope = self.study.values(sample)[0];
+            progress.advance(&format!("{} / {slope} deg", self.label));
+        };
+        let whole = Shard::new(1, 1, "the paper's sweeps")?;
+        let part = self.dir.join("parts").join(whole.file_name());
+        let kept = if resume { self.kept_rows(&part) } else { None };
+        let rows = match kept {
+            Some(rows) => {
+                rows.iter().for_each(|row| advance(row.sample));
+                // A job stopped between the part file and the results writes the results now.
+                if !(self.dir.join("sweep.csv").is_file() && self.dir.join("aggregate.json").is_file()) {
+                    write_results(&self.dir, &self.study, &rows, Format::Csv)?;
+                }
+                rows
+            }
+            None => {
+                let options =
+                    StudyOptions { shard: Some(whole), resume, timeseries: false, format: Format::Csv, done: &advance };
+                let (StudyOutcome::Part { rows, .. } | StudyOutcome::Complete { rows, .. }) =
+                    run_study(&self.study, &self.dir, &options)?;
+                write_results(&self.dir, &self.study, &rows, Format::Csv)?;
+                rows
+            }
+        };
+        Ok(rows.into_iter().map(|row| (row.values[0], row.summary)).collect())
+    }
+
+    /// The rows of this very study (the same scenario, model and points) that the part file
+    /// of a finished sweep holds, if it is there and whole.
+    fn kept_rows(&self, part: &Path) -> Option<Vec<SampleRow>> {
+        if !part.is_file() {
+            return None;
+        }
+        let (study, rows) = merge(&[part.to_path_buf()]).ok()?;
+        (study.hash() == self.study.hash()).then_some(rows)
+    }
+}
+
 /// Runs the paper's scenarios into `out` and writes `out/figures/` and `out/report.html`.
 /// With `resume`, the runs an interrupted job finished in `out` are read back, not run again;
 /// the files are then the same as an uninterrupted job's.
@@ -119,43 +190,63 @@ fn with_papers_formulation(scenario: &Scenario) -> Scenario {
 pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) -> Result<PaperResults, ReportError> {
     let report = out.join("report.html");
     let mut sweep_scenario = builtin("slope-sweep")?;
-    if options.quick
-        && let Some(s) = sweep_scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut)
-    {
-        s.step_deg = 10.0;
-    }
     let sand_trap = builtin("sand-trap")?;
     let mut soil_sweep = builtin("soil-slope-sweep")?;
-    if options.quick
-        && let Some(s) = soil_sweep.sweep.as_mut().and_then(SweepConfig::as_slope_mut)
-    {
-        s.step_deg = 10.0;
+    if options.quick {
+        for scenario in [&mut sweep_scenario, &mut soil_sweep] {
+            if let Some(axis) = slope_axis(scenario) {
+                axis.step = Some(10.0);
+            }
+        }
     }
-    // The soil sweep once per soil of the catalogue, laid as the ground.
-    let soil_sweeps: Vec<(&str, Scenario)> = rover_terramechanics::CATALOGUE
-        .iter()
-        .map(|entry| {
-            let mut scenario = soil_sweep.clone();
-            scenario.environment.soil.ground = Some(entry.name.to_owned());
-            (entry.name, scenario)
-        })
-        .collect();
-    // Validate everything first: bad input writes nothing.
+    let soil_sweep_step_deg = slope_axis(&mut soil_sweep).and_then(|axis| axis.step).unwrap_or(f64::NAN);
+    // Validate everything first: bad input writes nothing. Planning a sweep's study checks
+    // every one of its points.
     for name in SINGLE {
         for kind in FrictionKind::BOTH {
             rover_scenarios::validate(&builtin(name)?, kind)?;
         }
     }
-    for kind in FrictionKind::BOTH {
-        rover_scenarios::validate(&sweep_scenario, kind)?;
-    }
     for kind in SAND_TRAP_KINDS {
         rover_scenarios::validate(&sand_trap, kind)?;
     }
-    for (_, scenario) in &soil_sweeps {
-        rover_scenarios::validate(scenario, FrictionKind::Soil)?;
-    }
-    rover_scenarios::validate(&soil_sweep, FrictionKind::Slip)?;
+    let [sweep_slip, sweep_torque] = FrictionKind::BOTH.map(|kind| {
+        PaperSweep::plan(
+            &sweep_scenario,
+            kind,
+            out.join("slope-sweep").join(kind.name()),
+            format!("slope-sweep / {kind}"),
+        )
+    });
+    let (sweep_slip, sweep_torque) = (sweep_slip?, sweep_torque?);
+    // The slip model's sweep again under the paper's own formulation, beside ours.
+    let sweep_slip_paper = PaperSweep::plan(
+        &with_papers_formulation(&sweep_scenario),
+        FrictionKind::Slip,
+        out.join(PAPER_FORMULATION_SWEEP).join(FrictionKind::Slip.name()),
+        "slope-sweep, paper's formulation / slip".into(),
+    )?;
+    // The soil sweep once per soil of the catalogue, laid as the ground, and on rigid ground.
+    let soil_sweep_dir = out.join(&soil_sweep.name);
+    let soil_sweeps = rover_terramechanics::CATALOGUE
+        .iter()
+        .map(|entry| {
+            let mut scenario = soil_sweep.clone();
+            scenario.environment.soil.ground = Some(entry.name.to_owned());
+            PaperSweep::plan(
+                &scenario,
+                FrictionKind::Soil,
+                soil_sweep_dir.join(entry.name).join(FrictionKind::Soil.name()),
+                format!("{} / {} / soil", soil_sweep.name, entry.name),
+            )
+        })
+        .collect::<Result<Vec<_>, ScenarioError>>()?;
+    let soil_sweep_rigid = PaperSweep::plan(
+        &soil_sweep,
+        FrictionKind::Slip,
+        soil_sweep_dir.join(RIGID).join(FrictionKind::Slip.name()),
+        format!("{} / {RIGID} / slip", soil_sweep.name),
+    )?;
     let owned = [
         "straight-line",
         "serpentine-2d",
@@ -178,14 +269,13 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
         }
     }
     rover_scenarios::ensure_output_dir(out)?;
-    let slopes = sweep::slopes(sweep_scenario.sweep.as_ref().expect("the built-in sweep has a [sweep]"))?;
-    let soil_sweep_config = soil_sweep.sweep.clone().expect("the built-in soil sweep has a [sweep]");
-    let soil_slopes = sweep::slopes(&soil_sweep_config)?;
-    let soil_sweep_step_deg = soil_sweep_config.as_slope().map_or(f64::NAN, |s| s.step_deg);
-    progress.start(
-        (SINGLE.len() * 2 + slopes.len() * 3 + SAND_TRAP_KINDS.len() + soil_slopes.len() * (soil_sweeps.len() + 1) + 2)
-            as u64,
-    );
+    let sweep_runs: usize = [&sweep_slip, &sweep_torque, &sweep_slip_paper, &soil_sweep_rigid]
+        .into_iter()
+        .chain(&soil_sweeps)
+        .map(|sweep| sweep.study.runs())
+        .sum();
+    // Each single run, each sweep point, the figures and the report.
+    progress.start((SINGLE.len() * 2 + SAND_TRAP_KINDS.len() + sweep_runs + 2) as u64);
 
     let mut recordings = Vec::new();
     let mut runs = Vec::new();
@@ -198,29 +288,9 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
             runs.push(summary);
         }
     }
-    let mut sweeps = Vec::new();
-    for kind in FrictionKind::BOTH {
-        let rows = sweep::run_sweep_with(
-            &sweep_scenario,
-            kind,
-            &out.join("slope-sweep").join(kind.name()),
-            options.resume,
-            &|slope| {
-                progress.advance(&format!("slope-sweep / {kind} / {slope} deg"));
-            },
-        )?;
-        sweeps.push(rows);
-    }
-    let sweep_torque = sweeps.pop().unwrap_or_default();
-    let sweep_slip = sweeps.pop().unwrap_or_default();
-    // The slip model's sweep again under the paper's own formulation, beside ours.
-    let sweep_slip_paper = sweep::run_sweep_with(
-        &with_papers_formulation(&sweep_scenario),
-        FrictionKind::Slip,
-        &out.join(PAPER_FORMULATION_SWEEP).join(FrictionKind::Slip.name()),
-        options.resume,
-        &|slope| progress.advance(&format!("slope-sweep, paper's formulation / slip / {slope} deg")),
-    )?;
+    let sweep_slip = sweep_slip.run(options.resume, progress)?;
+    let sweep_torque = sweep_torque.run(options.resume, progress)?;
+    let sweep_slip_paper = sweep_slip_paper.run(options.resume, progress)?;
 
     // Beyond the paper: the sand trap with the soil model and on rigid ground, and the soil
     // slope sweep on each soil of the catalogue and on rigid ground.
@@ -230,25 +300,9 @@ pub fn run_paper(out: &Path, options: &PaperOptions, progress: &dyn Progress) ->
         sand_trap_runs.push(single_run(&sand_trap, kind, &dir, options.resume)?);
         progress.advance(&format!("{} / {kind}", sand_trap.name));
     }
-    let soil_sweep_dir = out.join(&soil_sweep.name);
-    let mut soil_sweep_rows = Vec::new();
-    for (soil, scenario) in &soil_sweeps {
-        let rows = sweep::run_sweep_with(
-            scenario,
-            FrictionKind::Soil,
-            &soil_sweep_dir.join(soil).join(FrictionKind::Soil.name()),
-            options.resume,
-            &|slope| progress.advance(&format!("{} / {soil} / soil / {slope} deg", scenario.name)),
-        )?;
-        soil_sweep_rows.push(rows);
-    }
-    let soil_sweep_rigid = sweep::run_sweep_with(
-        &soil_sweep,
-        FrictionKind::Slip,
-        &soil_sweep_dir.join(RIGID).join(FrictionKind::Slip.name()),
-        options.resume,
-        &|slope| progress.advance(&format!("{} / rigid / slip / {slope} deg", soil_sweep.name)),
-    )?;
+    let soil_sweep_rows =
+        soil_sweeps.iter().map(|sweep| sweep.run(options.resume, progress)).collect::<Result<Vec<_>, _>>()?;
+    let soil_sweep_rigid = soil_sweep_rigid.run(options.resume, progress)?;
     // One wheel of the rover on each soil: the curves, and the slope its drawbar pull allows.
     let gravity = soil_sweep.environment.gravity;
     let wheel = soil::soil_wheel(&soil_sweep.rover);

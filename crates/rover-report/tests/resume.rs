@@ -48,16 +48,25 @@ fn an_interrupted_paper_job_resumes_to_the_same_files() {
     let results = run_paper(&straight, &quick, &NoProgress).unwrap();
     soil_section_is_in_the_report(&straight, &results);
 
-    // Stopped after four of the six single runs: they are kept, the rest never started.
-    let stop = InterruptAfter { after: 4, done: AtomicU64::new(0) };
+    // Stopped in the torque model's slope sweep, after the six single runs, the slip model's
+    // four slopes (--quick) and two of the torque model's: the single runs and the finished
+    // sweep are kept, the torque sweep's finished points are in its journal.
+    let stop = InterruptAfter { after: 6 + 4 + 2, done: AtomicU64::new(0) };
     let error = run_paper(&resumed, &quick, &stop).unwrap_err();
     assert!(error.is_interrupted(), "{error}");
     interrupt::clear();
     let kept = files(&resumed);
     let modified = |path: &Path| std::fs::metadata(resumed.join(path)).unwrap().modified().unwrap();
     let first_written: Vec<_> = kept.keys().map(|p| (p.clone(), modified(p))).collect();
-    assert_eq!(kept.keys().filter(|p| p.ends_with("summary.json")).count(), 4, "{:?}", kept.keys());
+    assert_eq!(kept.keys().filter(|p| p.ends_with("summary.json")).count(), 6, "{:?}", kept.keys());
     assert!(kept.keys().all(|p| p.extension().is_none_or(|e| e != "tmp")), "no temporary file: {:?}", kept.keys());
+    for finished in ["slope-sweep/slip/sweep.csv", "slope-sweep/slip/parts/part-1-of-1.json"] {
+        assert!(kept.contains_key(Path::new(finished)), "{finished}: {:?}", kept.keys());
+    }
+    let journal = Path::new("slope-sweep/torque/parts/.part-1-of-1.json.journal");
+    let journal_rows = kept.get(journal).map_or(0, |text| text.split(|&b| b == b'\n').count().saturating_sub(2));
+    assert!(journal_rows >= 2, "the torque sweep's journal holds its finished points: {:?}", kept.keys());
+    assert!(!resumed.join("slope-sweep/torque/sweep.csv").exists());
     assert!(!resumed.join("report.html").exists());
 
     // Without --resume (or --force) the kept results are refused, not mixed or replaced.
@@ -68,8 +77,10 @@ fn an_interrupted_paper_job_resumes_to_the_same_files() {
     for (path, bytes) in &a {
         assert!(bytes == &b[path], "{} differs after resuming", path.display());
     }
-    // The kept runs were read back, not run again: their files are the ones first written.
-    for (path, time) in &first_written {
+    // The kept runs were read back, not run again: their files are the ones first written;
+    // the journal has gone into the torque sweep's results.
+    assert!(!resumed.join(journal).exists());
+    for (path, time) in first_written.iter().filter(|(path, _)| path != journal) {
         assert_eq!(modified(path), *time, "{} rewritten", path.display());
     }
     std::fs::remove_dir_all(&root).unwrap();

@@ -61,10 +61,9 @@ const TABLES: &[(&str, &str)] = &[
     ("input.autopilot.speed_gains", "PID on the speed (V per m/s)."),
     ("input.autopilot.heading_gains", "PD(+I) on the wrapped heading error (V per rad)."),
     ("input.autopilot.noise", "Seeded Gaussian navigation noise (absent: ideal navigation)."),
-    ("sweep", "Run once per slope from_deg..=to_deg, on a plane rising towards uphill_deg."),
     (
         "sweep.axis",
-        "A grid axis: a key path (rover show prints them; [*] for every element) and values, or from..=to in steps; axes combine.",
+        "A grid axis: a key path (rover show prints them; [*] for every element) and values, or from..=to in steps; axes combine, one run per point (docs/monte-carlo.md; rover run writes sweep.csv, aggregate.json and report.html).",
     ),
     (
         "monte_carlo",
@@ -229,10 +228,6 @@ const KEYS: &[(&str, &str)] = &[
     ("input.autopilot.noise.heading_std", "rad, >= 0"),
     ("input.autopilot.noise.velocity_std", "m/s, >= 0"),
     ("input.autopilot.noise.yaw_rate_std", "rad/s, >= 0"),
-    ("sweep.from_deg", "deg, first slope, strictly between -90 and 90"),
-    ("sweep.to_deg", "deg, last slope, >= from_deg, below 90"),
-    ("sweep.step_deg", "deg, > 0"),
-    ("sweep.uphill_deg", "deg from north, clockwise"),
     ("sweep.axis.path", "key path of a numeric field, e.g. environment.terrain.slope_deg"),
     ("sweep.axis.values", "the axis's values, in order (or from, to, step)"),
     ("sweep.axis.from", "first value of the range"),

@@ -4,8 +4,8 @@ use crate::ScenarioError;
 use rover_gnc::{AutopilotConfig, Waypoint};
 
 use crate::config::{
-    EnvironmentConfig, InputConfig, PatchConfig, RectangleConfig, Scenario, SimulationConfig, SoilLayoutConfig,
-    StartConfig, SweepConfig, TerrainConfig, VoltageSegment, reference_rover,
+    EnvironmentConfig, InputConfig, PatchConfig, RectangleConfig, SLOPE_PATH, Scenario, SimulationConfig,
+    SoilLayoutConfig, StartConfig, SweepAxis, SweepConfig, TerrainConfig, VoltageSegment, reference_rover,
 };
 
 /// Names of the built-in scenarios.
@@ -105,14 +105,15 @@ pub fn serpentine_3d() -> Scenario {
     scenario
 }
 
-/// Section IV-C's envelope: the serpentine on slopes from 0 to 35 degrees in 1 degree steps.
+/// Section IV-C's envelope: the serpentine on slopes from 0 to 35 degrees in 1 degree steps,
+/// a grid of one axis on the slope of `serpentine-3d`'s plane (which rises to the east).
 #[must_use]
 pub fn slope_sweep() -> Scenario {
     let mut scenario = serpentine_3d();
     scenario.name = "slope-sweep".into();
     scenario.description =
         "The serpentine on slopes from 0 to 35 degrees (rising to the east), one run per degree".into();
-    scenario.sweep = Some(SweepConfig::slope(0.0, 35.0, 1.0, 90.0));
+    scenario.sweep = Some(SweepConfig::Grid(vec![SweepAxis::range(SLOPE_PATH, 0.0, 35.0, 1.0)]));
     scenario
 }
 
@@ -154,7 +155,8 @@ pub fn sand_trap() -> Scenario {
 /// due north, straight up the slope) on a plane of toyoura-sand rising to the north, swept
 /// from 0 to 30 degrees in 5 degree steps, 20 s time limit per run. Run it with
 /// `--friction soil`; set `environment.soil.ground` to ask it of another soil (the other
-/// models see rigid ground). Without its `[sweep]` it is the 15 degree climb.
+/// models see rigid ground). The sweep is a grid of one axis on the plane's slope; without
+/// its `[sweep]` it is the 15 degree climb.
 #[must_use]
 pub fn soil_slope_sweep() -> Scenario {
     let mut scenario = serpentine_2d();
@@ -170,7 +172,7 @@ pub fn soil_slope_sweep() -> Scenario {
         waypoints: vec![Waypoint { x: 0.3, y: 0.0 }, Waypoint { x: 0.6, y: 0.0 }],
         autopilot: AutopilotConfig::default(),
     };
-    scenario.sweep = Some(SweepConfig::slope(0.0, 30.0, 5.0, 0.0));
+    scenario.sweep = Some(SweepConfig::Grid(vec![SweepAxis::range(SLOPE_PATH, 0.0, 30.0, 5.0)]));
     scenario
 }
 

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::input_config::InputConfig;
 pub use crate::soil_config::{PatchConfig, RectangleConfig, RoverSoilConfig, SoilLayoutConfig};
-pub use crate::sweep_config::{SlopeSweep, SweepAxis, SweepConfig};
+pub use crate::sweep_config::{SLOPE_PATH, SlopeSweep, SweepAxis, SweepConfig};
 pub use crate::terrain_config::TerrainConfig;
 use crate::tyre_config::TyreConfig;
 

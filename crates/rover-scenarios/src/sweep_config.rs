@@ -53,6 +53,9 @@ pub struct SlopeSweep {
     pub uphill_deg: f64,
 }
 
+/// The key path of an inclined plane's slope: the axis of a slope sweep.
+pub const SLOPE_PATH: &str = "environment.terrain.slope_deg";
+
 /// One axis of a grid: a key path (as in `[[monte_carlo.vary]]`) and its values, listed
 /// (`values`) or a range (`from`, `to`, `step`: `from + k step` up to `to`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,6 +75,14 @@ pub struct SweepAxis {
     /// Step of a range, > 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step: Option<f64>,
+}
+
+impl SweepAxis {
+    /// The axis of `path` from `from` to `to` in steps of `step`.
+    #[must_use]
+    pub fn range(path: &str, from: f64, to: f64, step: f64) -> Self {
+        Self { path: path.to_string(), values: None, from: Some(from), to: Some(to), step: Some(step) }
+    }
 }
 
 /// The table as a file holds it: the four slope keys, or axes.

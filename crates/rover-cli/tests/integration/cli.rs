@@ -240,8 +240,8 @@ fn the_same_input_gives_byte_identical_files_at_any_thread_count() {
     let sweep = dir.join("sweep.toml");
     let text = shown("slope-sweep")
         .replace("duration = 200.0", "duration = 2.0")
-        .replace("to_deg = 35.0", "to_deg = 20.0")
-        .replace("step_deg = 1.0", "step_deg = 10.0");
+        .replace("\nto = 35.0", "\nto = 20.0")
+        .replace("\nstep = 1.0", "\nstep = 10.0");
     std::fs::write(&sweep, text).unwrap();
     let run = |file: &Path, out: &Path, threads: &str| {
         let status = Command::new(env!("CARGO_BIN_EXE_rover"))

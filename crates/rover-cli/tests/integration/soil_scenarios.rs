@@ -68,17 +68,22 @@ fn the_soil_slope_sweep_sweeps_with_the_soil_model() {
     let shown = String::from_utf8(rover(&["show", "soil-slope-sweep"]).stdout).unwrap();
     let text = shown
         .replace("name = \"soil-slope-sweep\"", "name = \"short\"")
-        .replacen("to_deg = 30.0", "to_deg = 20.0", 1)
-        .replacen("step_deg = 5.0", "step_deg = 20.0", 1);
+        .replacen("\nto = 30.0", "\nto = 20.0", 1)
+        .replacen("\nstep = 5.0", "\nstep = 20.0", 1);
     let file = dir.join("short.toml");
     std::fs::write(&file, text).unwrap();
     let out = rover(&["run", file.to_str().unwrap(), "--friction", "soil", "--out", dir.to_str().unwrap(), "--quiet"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = std::fs::read_to_string(dir.join("short").join("soil").join("sweep.csv")).unwrap();
-    let rows: Vec<&str> = table.lines().skip(1).collect();
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 2, "{table}");
-    assert!(rows[0].starts_with("0,true,") && rows[1].starts_with("20,"), "{table}");
-    let level = summary(&dir.join("short").join("soil").join("runs").join("slope_+000.00.json"));
-    assert!(number(&level, "max_sinkage_m") > 0.0, "{level}");
+    // Each point's index and slope, then its summary.
+    assert_eq!(header[..3], ["point", "environment.terrain.slope_deg", "completed"], "{table}");
+    assert!(rows[0].starts_with("0,0,true,") && rows[1].starts_with("1,20,"), "{table}");
+    let sinkage = header.iter().position(|&c| c == "max_sinkage_m").expect("a soil sweep's sinkage column");
+    let level: f64 = rows[0].split(',').nth(sinkage).unwrap().parse().unwrap();
+    assert!(level > 0.0, "{table}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

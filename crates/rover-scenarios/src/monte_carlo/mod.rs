@@ -497,7 +497,13 @@ impl Study {
             }
         };
         for (k, &value) in values.iter().enumerate() {
-            let key = if axis.values.is_some() { format!("values[{k}]") } else { "from".into() };
+            // A range's values run from `from` towards `to`: past its first, a value outside
+            // the field's range is one that `to` lets in.
+            let key = match (&axis.values, k) {
+                (Some(_), _) => format!("values[{k}]"),
+                (None, 0) => "from".into(),
+                (None, _) => "to".into(),
+            };
             self.check_value(&at(&key), &label, &target, value)?;
         }
         let description = match (&axis.values, axis.from, axis.to, axis.step) {

@@ -1,8 +1,9 @@
 //! The paper's closed-loop claims (section IV-B and IV-C) as tests, and closed-loop bad input.
 
+use rover_scenarios::monte_carlo::Study;
 use rover_scenarios::{
-    Discard, FrictionKind, InputConfig, RunObserver, Scenario, ScenarioError, SweepConfig, TerrainConfig, builtin,
-    prepare, run,
+    Discard, FrictionKind, InputConfig, RunObserver, Scenario, ScenarioError, SweepAxis, SweepConfig, TerrainConfig,
+    builtin, prepare, run,
 };
 use rover_sim::Snapshot;
 
@@ -117,46 +118,28 @@ fn closed_loop_bad_input_names_the_field() {
     assert!(e.starts_with("environment.terrain.slope_deg:"), "{e}");
 }
 
-#[test]
-fn sweep_ranges_are_validated() {
-    let mut scenario = builtin("slope-sweep").unwrap();
-    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().step_deg = 0.0;
-    let e = rover_scenarios::validate(&scenario, FrictionKind::Slip).unwrap_err().to_string();
-    assert!(e.starts_with("sweep.step_deg:"), "{e}");
-    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().step_deg = 1.0;
-    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().to_deg = 90.0;
-    let e = rover_scenarios::validate(&scenario, FrictionKind::Slip).unwrap_err().to_string();
-    assert!(e.starts_with("sweep.to_deg:"), "{e}");
-    let slopes = rover_scenarios::sweep::slopes(builtin("slope-sweep").unwrap().sweep.as_ref().unwrap()).unwrap();
-    assert_eq!(slopes.len(), 36);
+/// The one axis of the slope sweep's grid.
+fn slope_axis(scenario: &mut Scenario) -> &mut SweepAxis {
+    match scenario.sweep.as_mut() {
+        Some(SweepConfig::Grid(axes)) => &mut axes[0],
+        other => panic!("the slope sweep is a grid: {other:?}"),
+    }
 }
 
 #[test]
-fn a_resumed_sweep_keeps_finished_runs_and_gives_the_same_table() {
-    // A killed sweep leaves whole summaries of its finished runs (written atomically) and no
-    // table; resuming must not redo those runs, and its table must equal an uninterrupted one.
-    use rover_scenarios::sweep::{run_sweep, run_sweep_with, summary_path};
+fn sweep_ranges_are_validated() {
     let mut scenario = builtin("slope-sweep").unwrap();
-    scenario.duration = 2.0;
-    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().step_deg = 10.0;
-    scenario.sweep.as_mut().and_then(SweepConfig::as_slope_mut).unwrap().to_deg = 20.0;
-    let dir = std::env::temp_dir().join(format!("rover-resume-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    run_sweep(&scenario, FrictionKind::Torque, &dir).unwrap();
-    let table = std::fs::read(dir.join("sweep.csv")).unwrap();
-    // The "kill": the table and the 20 degree run are lost; mark the 10 degree run so that a
-    // rerun of it would show.
-    std::fs::remove_file(dir.join("sweep.csv")).unwrap();
-    std::fs::remove_file(summary_path(&dir, 20.0)).unwrap();
-    let kept = summary_path(&dir, 10.0);
-    let marked = std::fs::read_to_string(&kept).unwrap().replacen('{', "{\"_\": \"marked\",", 1);
-    std::fs::write(&kept, &marked).unwrap_or(());
-    let marked = std::fs::read_to_string(&kept).unwrap();
-    run_sweep_with(&scenario, FrictionKind::Torque, &dir, true, &|_| {}).unwrap();
-    assert_eq!(std::fs::read(dir.join("sweep.csv")).unwrap(), table, "same table as uninterrupted");
-    assert_eq!(std::fs::read_to_string(&kept).unwrap(), marked, "the finished run was not redone");
-    assert!(summary_path(&dir, 20.0).exists(), "the lost run was redone");
-    std::fs::remove_dir_all(&dir).unwrap();
+    slope_axis(&mut scenario).step = Some(0.0);
+    let e = rover_scenarios::validate(&scenario, FrictionKind::Slip).unwrap_err().to_string();
+    assert!(e.starts_with("sweep.axis[0].step: must be greater than 0"), "{e}");
+    slope_axis(&mut scenario).step = Some(1.0);
+    slope_axis(&mut scenario).to = Some(90.0);
+    let e = rover_scenarios::validate(&scenario, FrictionKind::Slip).unwrap_err().to_string();
+    assert!(e.starts_with("sweep.axis[0].to: 90 is outside the valid range of environment.terrain.slope_deg"), "{e}");
+    let study = Study::new(&builtin("slope-sweep").unwrap(), FrictionKind::Slip).unwrap();
+    assert_eq!(study.labels(), [rover_scenarios::SLOPE_PATH]);
+    assert_eq!(study.runs(), 36);
+    assert_eq!((study.values(0), study.values(35)), (vec![0.0], vec![35.0]));
 }
 
 /// `scenario` with the paper's own formulation: slip normalised by `max(|u_wc|, |r omega|)`

@@ -132,13 +132,17 @@ fn numbers(value: &Value, steps: &mut Vec<Step>, tyre_model: Option<&str>, out: 
     }
 }
 
-/// The scenarios, as TOML documents; sweeps cut to three points to keep the test fast.
+/// The scenarios, as TOML documents; the ranges of grids cut to three points to keep the test fast.
 static DOCUMENTS: LazyLock<Vec<(String, Table)>> = LazyLock::new(|| {
     common::coverage_scenarios()
         .into_iter()
         .map(|(label, mut scenario)| {
-            if let Some(sweep) = scenario.sweep.as_mut().and_then(rover_scenarios::SweepConfig::as_slope_mut) {
-                sweep.step_deg = (sweep.to_deg - sweep.from_deg) / 2.0;
+            if let Some(rover_scenarios::SweepConfig::Grid(axes)) = scenario.sweep.as_mut() {
+                for axis in axes {
+                    if let (Some(from), Some(to)) = (axis.from, axis.to) {
+                        axis.step = Some((to - from) / 2.0);
+                    }
+                }
             }
             (label, to_toml(&scenario).unwrap().parse::<Table>().unwrap())
         })
@@ -259,7 +263,7 @@ fn every_number_of_every_file_rejects_nan_infinities_and_its_range_edges_naming_
         "input.autopilot.guidance.lookahead",
         "simulation.slip_integrator.max_jacobian_age",
         "environment.terrain.dx",
-        "sweep.step_deg",
+        "sweep.axis[0].step",
     ] {
         assert!(LEAVES.iter().any(|l| l.path == path), "{path} not walked");
     }
@@ -310,7 +314,7 @@ fn documented_ranges_are_known_for_the_keys_that_have_one() {
         ("rover.wheels[1].tyre.c", Range::Between(1.0, 2.0)),
         ("environment.terrain.slope_deg", Range::Between(-90.0, 90.0)),
         ("simulation.control_period", Range::Positive),
-        ("sweep.step_deg", Range::Positive),
+        ("sweep.axis[0].step", Range::Positive),
     ] {
         let leaf = LEAVES.iter().find(|l| l.path == path).unwrap_or_else(|| panic!("{path}"));
         assert_eq!(leaf.range, Some(range), "{path}");
@@ -383,8 +387,12 @@ fn ranges_that_depend_on_another_key_name_the_key_and_its_value() {
             &[("control_period = 0.01\nacceptance_radius", "control_period = 0.02\nacceptance_radius")],
             "input.autopilot.control_period: must equal simulation.control_period (0.01), got 0.02",
         ),
-        ("slope-sweep", &[("to_deg = 35.0", "to_deg = -1.0")], "sweep.to_deg: must be at least sweep.from_deg"),
-        ("slope-sweep", &[("step_deg = 1.0", "step_deg = 0.001")], "sweep.step_deg: must give at most 10 000 runs"),
+        ("slope-sweep", &[("\nto = 35.0", "\nto = -1.0")], "sweep.axis[0].to: must be at least from = 0, got -1"),
+        (
+            "slope-sweep",
+            &[("\nto = 35.0", "\nto = 90.0")],
+            "sweep.axis[0].to: 90 is outside the valid range of environment.terrain.slope_deg",
+        ),
     ] {
         let err = set(name, edits);
         assert!(err.starts_with(expect), "{name} {edits:?}: {err}");

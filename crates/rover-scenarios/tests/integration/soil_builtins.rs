@@ -2,7 +2,10 @@
 //! `soil-slope-sweep` (a short climb swept over slopes on a soil laid as ground) parse,
 //! validate with every model and run as the physics says they should.
 
-use rover_scenarios::{Discard, FrictionKind, InputConfig, RunSummary, TerrainConfig, builtin, from_toml, run, sweep};
+use rover_scenarios::monte_carlo::Study;
+use rover_scenarios::{
+    Discard, FrictionKind, InputConfig, RunSummary, SLOPE_PATH, TerrainConfig, builtin, from_toml, run, sweep,
+};
 
 fn soil_run(name: &str, kind: FrictionKind) -> RunSummary {
     run(&builtin(name).unwrap(), kind, &mut Discard).unwrap_or_else(|e| panic!("{name} / {kind}: {e}"))
@@ -64,14 +67,16 @@ fn the_rover_gets_through_the_sand_trap_and_pays_for_it() {
 #[test]
 fn the_soil_slope_sweep_climbs_straight_up_a_soil_laid_as_ground() {
     let scenario = builtin("soil-slope-sweep").unwrap();
-    let sweep_config = scenario.sweep.expect("a sweep");
-    let slopes = sweep::slopes(&sweep_config).unwrap();
+    let study = Study::new(&scenario, FrictionKind::Soil).unwrap();
+    assert_eq!(study.labels(), [SLOPE_PATH]);
+    let slopes: Vec<f64> = (0..study.runs()).map(|point| study.values(point)[0]).collect();
     assert_eq!((slopes[0], *slopes.last().unwrap()), (0.0, 30.0));
     assert!(slopes.len() <= 10, "a coarse sweep: {slopes:?}");
     assert!(scenario.environment.soil.ground.as_deref().is_some_and(|g| rover_terramechanics::named(g).is_ok()));
     let InputConfig::Autopilot { waypoints, .. } = &scenario.input else { panic!("closed loop") };
-    // Straight up the slope: the waypoints lie along the uphill direction.
-    let uphill = sweep_config.as_slope().unwrap().uphill_deg.to_radians();
+    // Straight up the slope: the waypoints lie along the plane's uphill direction.
+    let TerrainConfig::InclinedPlane { uphill_deg, .. } = scenario.environment.terrain else { panic!("a plane") };
+    let uphill = uphill_deg.to_radians();
     for w in waypoints {
         assert!((w.y * uphill.cos() - w.x * uphill.sin()).abs() < 1e-12, "{w:?} off the fall line");
     }
@@ -84,10 +89,10 @@ fn on_soil_a_steeper_climb_costs_more_and_the_steepest_fails() {
     // climb slips more and draws more energy; no soil of the catalogue carries the rover up
     // 30 degrees, which the slip model climbs on rigid ground.
     let scenario = builtin("soil-slope-sweep").unwrap();
-    let config = scenario.sweep.clone().unwrap();
     let at = |slope: f64, kind: FrictionKind| {
-        let point = sweep::at_slope(&scenario, &config, slope);
-        run(&point, kind, &mut Discard).unwrap()
+        let study = Study::new(&scenario, kind).unwrap();
+        let point = (0..study.runs()).find(|&point| study.values(point) == [slope]).unwrap();
+        study.run_quietly(point).unwrap().summary
     };
     let (level, ten, thirty) =
         (at(0.0, FrictionKind::Soil), at(10.0, FrictionKind::Soil), at(30.0, FrictionKind::Soil));
