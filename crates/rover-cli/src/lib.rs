@@ -469,7 +469,7 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                         .into(),
                 });
             }
-            // Validate every requested model (and sweep point) before anything is run or written.
+            // Validate every requested model before anything is run or written.
             for &kind in friction.kinds() {
                 validate(&scenario, kind).map_err(|e| locate(e, &argument))?;
             }
@@ -501,13 +501,10 @@ fn execute(command: Command) -> Result<ExitCode, ScenarioError> {
                     }
                     other => other?,
                 };
-                for summary in outcome.summaries() {
-                    all_completed &= summary.completed;
-                    if let Some(reason) = &summary.failure
-                        && !matches!(outcome, RunOutcome::Sweep(_))
-                    {
-                        eprintln!("missed its goal: {} / {}: {reason}", summary.scenario, summary.friction);
-                    }
+                let summary = outcome.summary();
+                all_completed &= summary.completed;
+                if let Some(reason) = &summary.failure {
+                    eprintln!("missed its goal: {} / {}: {reason}", summary.scenario, summary.friction);
                 }
             }
             discards
@@ -527,32 +524,12 @@ fn run_one(
     quiet: bool,
     format: Format,
 ) -> Result<RunOutcome, ScenarioError> {
-    let points = match &scenario.sweep {
-        Some(sweep) => rover_scenarios::sweep::slopes(sweep)?.len() as u64,
-        None => 0,
-    };
-    let bar = progress_bar(quiet || points == 0, points);
     // Wall time is printed, never written: result files must not differ between runs.
     let started = std::time::Instant::now();
-    let outcome = rover_scenarios::run_to_dir_as(scenario, kind, dir, resume, format, &|slope| {
-        rover_report::Progress::advance(&bar, &format!("{} / {kind} / {slope} deg", scenario.name));
-    });
+    let outcome = rover_scenarios::run_to_dir_as(scenario, kind, dir, resume, format)?;
     let wall_s = started.elapsed().as_secs_f64();
-    if let Some(b) = &bar.0 {
-        b.finish_and_clear();
-    }
-    let outcome = outcome?;
     if !quiet {
         match &outcome {
-            RunOutcome::Sweep(rows) => {
-                let done = rows.iter().filter(|(_, s)| s.completed).count();
-                println!(
-                    "{} / {kind}: {done} of {} sweep runs completed in {wall_s:.3} s wall -> {}",
-                    scenario.name,
-                    rows.len(),
-                    dir.join("sweep.csv").display()
-                );
-            }
             RunOutcome::Single(summary) => print_summary(summary, dir, &format!("in {wall_s:.3} s wall")),
             RunOutcome::Kept(summary) => print_summary(summary, dir, "(kept from the earlier run)"),
         }

@@ -461,7 +461,7 @@ impl Instance {
 /// # Errors
 /// For a study, and for a height map (its file is not packed).
 pub fn canonical_document(scenario: &Scenario) -> Result<(Table, usize), FmuError> {
-    if rover_scenarios::is_study(scenario) || scenario.sweep.is_some() {
+    if rover_scenarios::is_study(scenario) {
         return Err(FmuError::Unsupported(
             "a study or sweep runs many scenarios; an FMU is one rover: give it one of the scenario's runs".into(),
         ));

@@ -33,8 +33,7 @@ use rover_scenarios::monte_carlo::files::{StudyOptions, StudyOutcome, merge, run
 use rover_scenarios::monte_carlo::shard::Shard;
 use rover_scenarios::monte_carlo::{SampleRow, Study};
 use rover_scenarios::{
-    Format, FrictionKind, RunSummary, SLOPE_PATH, Scenario, ScenarioError, SweepAxis, SweepConfig, builtin,
-    run_observed_to_dir,
+    Format, FrictionKind, RunSummary, SLOPE_PATH, Scenario, ScenarioError, SweepAxis, builtin, run_observed_to_dir,
 };
 
 pub use compare::{Comparison, run_compare};
@@ -114,10 +113,7 @@ fn with_papers_formulation(scenario: &Scenario) -> Scenario {
 
 /// The slope axis (`environment.terrain.slope_deg`) of a built-in slope sweep.
 fn slope_axis(scenario: &mut Scenario) -> Option<&mut SweepAxis> {
-    match scenario.sweep.as_mut() {
-        Some(SweepConfig::Grid(axes)) => axes.iter_mut().find(|axis| axis.path == SLOPE_PATH),
-        _ => None,
-    }
+    scenario.sweep.as_mut()?.axis.iter_mut().find(|axis| axis.path == SLOPE_PATH)
 }
 
 /// One slope sweep of the paper job, planned: the grid study of its scenario with one model,

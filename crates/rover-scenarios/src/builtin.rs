@@ -113,7 +113,7 @@ pub fn slope_sweep() -> Scenario {
     scenario.name = "slope-sweep".into();
     scenario.description =
         "The serpentine on slopes from 0 to 35 degrees (rising to the east), one run per degree".into();
-    scenario.sweep = Some(SweepConfig::Grid(vec![SweepAxis::range(SLOPE_PATH, 0.0, 35.0, 1.0)]));
+    scenario.sweep = Some(SweepConfig { axis: vec![SweepAxis::range(SLOPE_PATH, 0.0, 35.0, 1.0)] });
     scenario
 }
 
@@ -172,7 +172,7 @@ pub fn soil_slope_sweep() -> Scenario {
         waypoints: vec![Waypoint { x: 0.3, y: 0.0 }, Waypoint { x: 0.6, y: 0.0 }],
         autopilot: AutopilotConfig::default(),
     };
-    scenario.sweep = Some(SweepConfig::Grid(vec![SweepAxis::range(SLOPE_PATH, 0.0, 30.0, 5.0)]));
+    scenario.sweep = Some(SweepConfig { axis: vec![SweepAxis::range(SLOPE_PATH, 0.0, 30.0, 5.0)] });
     scenario
 }
 

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::input_config::InputConfig;
 pub use crate::soil_config::{PatchConfig, RectangleConfig, RoverSoilConfig, SoilLayoutConfig};
-pub use crate::sweep_config::{SLOPE_PATH, SlopeSweep, SweepAxis, SweepConfig};
+pub use crate::sweep_config::{SLOPE_PATH, SweepAxis, SweepConfig};
 pub use crate::terrain_config::TerrainConfig;
 use crate::tyre_config::TyreConfig;
 
@@ -38,7 +38,8 @@ pub struct Scenario {
     pub start: StartConfig,
     /// What drives the motors.
     pub input: InputConfig,
-    /// Optional: run the scenario once per slope angle, or once per point of a grid of fields.
+    /// Optional: run the scenario once per point of a grid of fields (`[[sweep.axis]]`; the
+    /// slope sweep is one axis on `environment.terrain.slope_deg`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepConfig>,
     /// Optional: run the scenario once per sample of uncertain fields (`docs/monte-carlo.md`).

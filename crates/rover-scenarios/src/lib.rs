@@ -37,7 +37,6 @@ pub mod registry;
 mod run;
 pub mod series_file;
 mod soil_config;
-pub mod sweep;
 mod sweep_config;
 mod sync_ahead;
 mod terrain_config;
@@ -164,47 +163,39 @@ pub fn ensure_output_dir(dir: &Path) -> Result<(), ScenarioError> {
 }
 
 /// Whether `scenario` is a study: a `[monte_carlo]` table or a grid of `[[sweep.axis]]`
-/// entries, run by [`monte_carlo::Study`] rather than as one run or a slope sweep.
+/// entries (the slope sweep among them), run by [`monte_carlo::Study`] rather than as one run.
 #[must_use]
 pub fn is_study(scenario: &Scenario) -> bool {
-    scenario.monte_carlo.is_some() || matches!(scenario.sweep, Some(SweepConfig::Grid(_)))
+    scenario.monte_carlo.is_some() || scenario.sweep.is_some()
 }
 
-/// Validates `scenario` for `kind` completely (every sweep point too) without running it.
+/// Validates `scenario` for `kind` completely (every point of a study's grid too) without
+/// running it.
 ///
 /// # Errors
 /// The first input error.
 pub fn validate(scenario: &Scenario, kind: FrictionKind) -> Result<(), ScenarioError> {
-    // A sweep replaces the terrain at each point; the scenario's own is checked all the same.
+    // A study replaces fields at each point; the scenario's own are checked all the same.
     prepare(scenario, kind)?;
     if is_study(scenario) {
         // Every field's range (every grid point); each sample is built before its study runs.
         return monte_carlo::Study::new(scenario, kind).map(|_| ());
     }
-    match &scenario.sweep {
-        None => Ok(()),
-        Some(sweep) => {
-            for slope in sweep::slopes(sweep)? {
-                prepare(&sweep::at_slope(scenario, sweep, slope), kind)?;
-            }
-            Ok(())
-        }
-    }
+    Ok(())
 }
 
-/// Runs `scenario` with `kind` and writes `dir/timeseries.csv` and `dir/summary.json`
-/// (for a sweep, `dir/sweep.csv` and `dir/runs/*.json`, see [`sweep::run_sweep`]).
-/// Input is validated before anything is created.
+/// Runs `scenario` with `kind` and writes `dir/timeseries.csv` and `dir/summary.json`.
+/// Input is validated before anything is created. A study (a `[monte_carlo]` table or a
+/// `[sweep]`) runs with [`monte_carlo::files::run_study`] instead.
 ///
 /// # Errors
 /// Input errors (nothing written) and I/O errors.
 pub fn run_to_dir(scenario: &Scenario, kind: FrictionKind, dir: &Path) -> Result<RunOutcome, ScenarioError> {
-    run_to_dir_with(scenario, kind, dir, false, &|_| {})
+    run_to_dir_with(scenario, kind, dir, false)
 }
 
-/// As [`run_to_dir`], calling `done(slope_deg)` as each point of a sweep finishes (for
-/// progress); with `resume`, the runs an interrupted one finished are kept and read back
-/// (a sweep's points, or a single run whose `summary.json` is there) and only the rest run.
+/// As [`run_to_dir`]; with `resume`, a run whose `summary.json` an interrupted command left
+/// in `dir` is kept and read back instead of run again.
 ///
 /// # Errors
 /// As [`run_to_dir`].
@@ -213,13 +204,12 @@ pub fn run_to_dir_with(
     kind: FrictionKind,
     dir: &Path,
     resume: bool,
-    done: &(dyn Fn(f64) + Sync),
 ) -> Result<RunOutcome, ScenarioError> {
-    run_to_dir_as(scenario, kind, dir, resume, Format::Csv, done)
+    run_to_dir_as(scenario, kind, dir, resume, Format::Csv)
 }
 
 /// As [`run_to_dir_with`], writing the time series in `format` (for [`Format::Parquet`],
-/// `timeseries.parquet`, and a sweep's table also as `sweep.parquet` beside `sweep.csv`).
+/// `timeseries.parquet`).
 ///
 /// # Errors
 /// As [`run_to_dir`].
@@ -229,7 +219,6 @@ pub fn run_to_dir_as(
     dir: &Path,
     resume: bool,
     format: Format,
-    done: &(dyn Fn(f64) + Sync),
 ) -> Result<RunOutcome, ScenarioError> {
     if is_study(scenario) {
         return Err(ScenarioError::Invalid {
@@ -237,14 +226,6 @@ pub fn run_to_dir_as(
             message: "a study (Monte Carlo or grid) runs with monte_carlo::run_study (rover run FILE), not as one run"
                 .into(),
         });
-    }
-    if scenario.sweep.is_some() {
-        let rows = sweep::run_sweep_with(scenario, kind, dir, resume, done)?;
-        if format == Format::Parquet {
-            let metadata = columnar::scenario_metadata(&to_toml(scenario)?, kind);
-            sweep::write_table_parquet(&dir.join("sweep.parquet"), &rows, &metadata)?;
-        }
-        return Ok(RunOutcome::Sweep(rows));
     }
     if resume && let Some(summary) = output::finished_run(&dir.join("summary.json")) {
         return Ok(RunOutcome::Kept(Box::new(summary)));
@@ -275,22 +256,19 @@ pub enum RunOutcome {
     Single(Box<RunSummary>),
     /// One run that an earlier, interrupted command had finished, kept (`resume`).
     Kept(Box<RunSummary>),
-    /// A sweep: (slope in degrees, summary) per point.
-    Sweep(Vec<(f64, RunSummary)>),
 }
 
 impl RunOutcome {
-    /// The summaries it holds.
+    /// The run's summary.
     #[must_use]
-    pub fn summaries(&self) -> Vec<&RunSummary> {
+    pub fn summary(&self) -> &RunSummary {
         match self {
-            Self::Single(s) | Self::Kept(s) => vec![s],
-            Self::Sweep(rows) => rows.iter().map(|(_, s)| s).collect(),
+            Self::Single(s) | Self::Kept(s) => s,
         }
     }
 }
 
-/// As [`run_to_dir`] for a scenario without a sweep, also feeding every control instant to
+/// As [`run_to_dir`], also feeding every control instant to
 /// `observer` (for example to keep series in memory for figures).
 ///
 /// # Errors

@@ -1,56 +1,16 @@
-//! The `[sweep]` table: a slope range (`from_deg`, `to_deg`, `step_deg`, `uphill_deg`: the
-//! paper's slope sweep), or a grid of any numeric fields (`[[sweep.axis]]`, each a key path
-//! and its values; axes combine, every point of their product is one run).
+//! The `[sweep]` table: a grid of any numeric fields (`[[sweep.axis]]`, each a key path and
+//! its values; axes combine, every point of their product is one run). The paper's slope
+//! sweep is one such axis, on `environment.terrain.slope_deg` of an inclined plane.
 
 use serde::{Deserialize, Serialize};
 
-/// A parameter study of the scenario.
+/// A grid study of the scenario: one run at every point of the grid its axes span (the last
+/// axis varies fastest).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "SweepTable", into = "SweepTable")]
-pub enum SweepConfig {
-    /// The scenario on an inclined plane at each slope of a range.
-    Slope(SlopeSweep),
-    /// The scenario at every point of the grid the axes span (the last axis varies fastest).
-    Grid(Vec<SweepAxis>),
-}
-
-impl SweepConfig {
-    /// A slope sweep.
-    #[must_use]
-    pub const fn slope(from_deg: f64, to_deg: f64, step_deg: f64, uphill_deg: f64) -> Self {
-        Self::Slope(SlopeSweep { from_deg, to_deg, step_deg, uphill_deg })
-    }
-
-    /// The slope range, for a slope sweep.
-    #[must_use]
-    pub fn as_slope(&self) -> Option<&SlopeSweep> {
-        match self {
-            Self::Slope(slope) => Some(slope),
-            Self::Grid(_) => None,
-        }
-    }
-
-    /// The slope range, to change, for a slope sweep.
-    pub fn as_slope_mut(&mut self) -> Option<&mut SlopeSweep> {
-        match self {
-            Self::Slope(slope) => Some(slope),
-            Self::Grid(_) => None,
-        }
-    }
-}
-
-/// The slope range of a slope sweep (the same as one axis on
-/// `environment.terrain.slope_deg` of an inclined plane rising towards `uphill_deg`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SlopeSweep {
-    /// First slope (deg), strictly between -90 and 90.
-    pub from_deg: f64,
-    /// Last slope (deg), at least `from_deg`, strictly below 90.
-    pub to_deg: f64,
-    /// Step between slopes (deg), > 0.
-    pub step_deg: f64,
-    /// Direction of steepest ascent (deg from north, clockwise).
-    pub uphill_deg: f64,
+#[serde(try_from = "SweepTable")]
+pub struct SweepConfig {
+    /// The axes, as `[[sweep.axis]]` entries in order.
+    pub axis: Vec<SweepAxis>,
 }
 
 /// The key path of an inclined plane's slope: the axis of a slope sweep.
@@ -85,19 +45,20 @@ impl SweepAxis {
     }
 }
 
-/// The table as a file holds it: the four slope keys, or axes.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// The table as a file holds it: the axes, and the keys of the slope-sweep shorthand that
+/// files written before the grid may still hold, read only to say what to write instead.
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepTable {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    from_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    to_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    step_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    uphill_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(default)]
+    from_deg: Option<toml::Value>,
+    #[serde(default)]
+    to_deg: Option<toml::Value>,
+    #[serde(default)]
+    step_deg: Option<toml::Value>,
+    #[serde(default)]
+    uphill_deg: Option<toml::Value>,
+    #[serde(default)]
     axis: Vec<SweepAxis>,
 }
 
@@ -105,41 +66,30 @@ impl TryFrom<SweepTable> for SweepConfig {
     type Error = String;
 
     fn try_from(table: SweepTable) -> Result<Self, String> {
-        let slope = [
-            ("from_deg", table.from_deg),
-            ("to_deg", table.to_deg),
-            ("step_deg", table.step_deg),
-            ("uphill_deg", table.uphill_deg),
+        let shorthand = [
+            ("from_deg", &table.from_deg),
+            ("to_deg", &table.to_deg),
+            ("step_deg", &table.step_deg),
+            ("uphill_deg", &table.uphill_deg),
         ];
-        if !table.axis.is_empty() {
-            if let Some((key, _)) = slope.iter().find(|(_, v)| v.is_some()) {
-                return Err(format!(
-                    "`{key}` is a key of a slope sweep, and this [sweep] has [[sweep.axis]] entries: give one or the other (a slope axis is path = \"environment.terrain.slope_deg\")"
-                ));
-            }
-            return Ok(Self::Grid(table.axis));
+        let given: Vec<String> =
+            shorthand.iter().filter(|(_, value)| value.is_some()).map(|(key, _)| format!("`{key}`")).collect();
+        if given.is_empty() {
+            return Ok(Self { axis: table.axis });
         }
-        let mut values = [0.0; 4];
-        for (value, (key, given)) in values.iter_mut().zip(slope) {
-            *value = given.ok_or_else(|| {
-                format!("missing field `{key}` (a slope sweep has from_deg, to_deg, step_deg and uphill_deg; a grid has [[sweep.axis]] entries)")
-            })?;
-        }
-        Ok(Self::slope(values[0], values[1], values[2], values[3]))
-    }
-}
-
-impl From<SweepConfig> for SweepTable {
-    fn from(config: SweepConfig) -> Self {
-        match config {
-            SweepConfig::Slope(s) => Self {
-                from_deg: Some(s.from_deg),
-                to_deg: Some(s.to_deg),
-                step_deg: Some(s.step_deg),
-                uphill_deg: Some(s.uphill_deg),
-                axis: Vec::new(),
-            },
-            SweepConfig::Grid(axis) => Self { from_deg: None, to_deg: None, step_deg: None, uphill_deg: None, axis },
-        }
+        // The file's own numbers where it gives them, so that the text can be copied as it is.
+        let value =
+            |given: &Option<toml::Value>, missing: &str| given.as_ref().map_or(missing.into(), |v| v.to_string());
+        Err(format!(
+            "{}: the old slope-sweep shorthand, no longer read (a slope sweep is a grid of one axis now). \
+             Write instead of it [[sweep.axis]] with path = \"{SLOPE_PATH}\", from = {}, to = {}, step = {} \
+             (one key a line), and put uphill_deg = {} in [environment.terrain] beside kind = \"inclined-plane\" \
+             (its slope_deg is replaced at each point; docs/monte-carlo.md)",
+            given.join(", "),
+            value(&table.from_deg, "<first slope, deg>"),
+            value(&table.to_deg, "<last slope, deg>"),
+            value(&table.step_deg, "<step, deg>"),
+            value(&table.uphill_deg, "<direction of steepest ascent, deg from north>"),
+        ))
     }
 }

@@ -4,10 +4,11 @@
 use rover_actuator::{DcMotor, DcMotorParams};
 use rover_dynamics::InclinedPlane;
 use rover_friction::{SlipFriction, SlipModelParams, TyreConditions, TyreModel};
+use rover_scenarios::monte_carlo::Study;
 use rover_scenarios::registry::{ParamError, Registry};
 use rover_scenarios::{
-    ControlStatus, Controller, Discard, FrictionKind, InputConfig, MotorConfig, ScenarioError, TerrainConfig,
-    TyreConfig, builtin, from_toml, run, sweep, to_toml, tyre_config_from_label,
+    ControlStatus, Controller, Discard, FrictionKind, InputConfig, MotorConfig, SLOPE_PATH, ScenarioError, SweepAxis,
+    TerrainConfig, TyreConfig, builtin, from_toml, run, to_toml, tyre_config_from_label,
 };
 use rover_sim::Simulation;
 
@@ -133,12 +134,13 @@ fn a_registered_tyre_is_named_in_a_file_and_runs_like_a_builtin() {
     sweep_scenario.duration = 5.0;
     sweep_scenario.input =
         InputConfig::VoltageSchedule { segments: vec![rover_scenarios::VoltageSegment { until: 5.0, voltage: 6.0 }] };
-    sweep_scenario.sweep = Some(rover_scenarios::SweepConfig::slope(0.0, 10.0, 10.0, 0.0));
-    let dir = std::env::temp_dir().join(format!("rover-registry-sweep-{}", std::process::id()));
-    let rows = sweep::run_sweep(&sweep_scenario, FrictionKind::Slip, &dir).unwrap();
+    sweep_scenario.environment.terrain = TerrainConfig::InclinedPlane { slope_deg: 0.0, uphill_deg: 0.0 };
+    let slopes = SweepAxis::range(SLOPE_PATH, 0.0, 10.0, 10.0);
+    sweep_scenario.sweep = Some(rover_scenarios::SweepConfig { axis: vec![slopes] });
+    let study = Study::new(&sweep_scenario, FrictionKind::Slip).unwrap();
+    let rows: Vec<_> = (0..study.runs()).map(|point| study.run_quietly(point).unwrap()).collect();
     assert_eq!(rows.len(), 2);
-    assert!(rows[1].1.final_state.x < rows[0].1.final_state.x, "uphill is slower: {rows:?}");
-    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(rows[1].summary.final_state.x < rows[0].summary.final_state.x, "uphill is slower: {rows:?}");
     // And by label, as `rover compare --tyre shear-curve` takes it.
     assert!(matches!(tyre_config_from_label("shear-curve"), Ok(TyreConfig::Registered { .. })));
 }

@@ -29,7 +29,9 @@ use rover_dynamics::Terrain;
 use rover_friction::{Friction, SlipFriction, SlipModelParams, TyreConditions, TyreModel};
 use rover_scenarios::registry::toml::{Table, Value};
 use rover_scenarios::registry::{ControllerContext, FrictionContext, ParamError, Params, Registry};
-use rover_scenarios::{ControlStatus, Controller, InputConfig, Progress, SweepConfig, TerrainConfig, TyreConfig};
+use rover_scenarios::{
+    ControlStatus, Controller, InputConfig, Progress, SLOPE_PATH, SweepAxis, SweepConfig, TerrainConfig, TyreConfig,
+};
 use rover_sim::Simulation;
 use rover_sim::rover::index;
 
@@ -267,10 +269,12 @@ fn main() -> anyhow::Result<()> {
     registry.clone().install();
     let traverse = out.join("ripple-traverse.toml");
     std::fs::write(&traverse, rover_scenarios::to_commented_toml(&scenario)?)?;
+    // The slope sweep: one grid axis on the slope of a plane laid in place of the ripples.
     let mut sweep = scenario.clone();
     sweep.name = "ripple-traverse-sweep".into();
-    sweep.description = "The traverse on planes of 0, 10 and 20 degrees (the sweep replaces the terrain)".into();
-    sweep.sweep = Some(SweepConfig::slope(0.0, 20.0, 10.0, 0.0));
+    sweep.description = "The traverse on planes of 0, 10 and 20 degrees in place of the ripples".into();
+    sweep.environment.terrain = TerrainConfig::InclinedPlane { slope_deg: 0.0, uphill_deg: 0.0 };
+    sweep.sweep = Some(SweepConfig { axis: vec![SweepAxis::range(SLOPE_PATH, 0.0, 20.0, 10.0)] });
     let sweep_file = out.join("ripple-traverse-sweep.toml");
     std::fs::write(&sweep_file, rover_scenarios::to_commented_toml(&sweep)?)?;
 
@@ -287,9 +291,12 @@ fn main() -> anyhow::Result<()> {
     println!("wrote {results}/ripple-traverse/{{slip,torque}}/");
     rover(&["run", &sweep_file.display().to_string(), "--friction", "slip", "--out", &results, "--force", "--quiet"])?;
     println!("wrote {results}/ripple-traverse-sweep/slip/sweep.csv");
-    // Climbing costs work: the supply energy (the table's 10th column) rises with the slope.
+    // Climbing costs work: the supply energy rises with the slope.
     let table = std::fs::read_to_string(out.join("results/ripple-traverse-sweep/slip/sweep.csv"))?;
-    let energy: Vec<f64> = table.lines().skip(1).filter_map(|row| row.split(',').nth(9)?.parse().ok()).collect();
+    let energy_column = table.lines().next().and_then(|header| header.split(',').position(|c| c == "supply_energy_j"));
+    let energy_column = energy_column.ok_or_else(|| anyhow::anyhow!("sweep.csv has no supply_energy_j column"))?;
+    let energy: Vec<f64> =
+        table.lines().skip(1).filter_map(|row| row.split(',').nth(energy_column)?.parse().ok()).collect();
     ensure!(energy.len() == 3 && energy.windows(2).all(|w| w[1] > w[0]), "energy against slope: {energy:?}");
     println!("supply energy at 0, 10, 20 degrees: {energy:.1?} J");
     rover(&[

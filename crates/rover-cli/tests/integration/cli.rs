@@ -106,6 +106,20 @@ fn bad_input_exits_with_2_and_writes_nothing() {
         std::fs::write(&file, text).unwrap();
         assert_bad_input(&["run", file.to_str().unwrap(), "--out", o], &out, expect);
     }
+    // A slope sweep written before it became a grid: refused, with the axis to write instead.
+    let sweep = String::from_utf8(rover(&["show", "slope-sweep"]).stdout).unwrap();
+    let grid_axis = sweep.find("# A grid axis").unwrap();
+    let old =
+        format!("{}[sweep]\nfrom_deg = 0.0\nto_deg = 35.0\nstep_deg = 1.0\nuphill_deg = 90.0\n", &sweep[..grid_axis]);
+    let file = dir.join("old-slope-sweep.toml");
+    std::fs::write(&file, old).unwrap();
+    for expect in [
+        "old-slope-sweep.toml: sweep: `from_deg`, `to_deg`, `step_deg`, `uphill_deg`: the old slope-sweep shorthand",
+        "[[sweep.axis]] with path = \"environment.terrain.slope_deg\", from = 0.0, to = 35.0, step = 1.0",
+        "put uphill_deg = 90.0 in [environment.terrain] beside kind = \"inclined-plane\"",
+    ] {
+        assert_bad_input(&["run", file.to_str().unwrap(), "--out", o], &out, expect);
+    }
     // `rover compare` names the file and line of an out-of-range value too.
     let range = dir.join("range.toml");
     assert_bad_input(&["compare", range.to_str().unwrap(), "--out", o], &out, &range_error);

@@ -15,14 +15,16 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::aggregate::{Aggregate, aggregate};
+use super::columns::{SummaryColumn, column_data, push_field, summary_columns};
 use super::shard::Shard;
 use super::{SampleRow, Study, matrix_name};
 use crate::columnar::{self, Column, ColumnData, scenario_metadata};
 use crate::output::{io_error, push_number, write_json, write_text};
 use crate::run::Discard;
 use crate::series_file::{Format, SeriesFile};
-use crate::sweep::{SweepColumn, column_data, push_field, summary_columns};
 use crate::{FrictionKind, ScenarioError};
+
+pub use super::columns::{SOIL_SUMMARY_COLUMNS, SUMMARY_COLUMNS};
 
 /// The `format` of part files.
 pub const PART_FORMAT: &str = "rover-monte-carlo-part/1";
@@ -194,8 +196,10 @@ pub fn write_results(
     Ok(aggregate)
 }
 
-/// The text of `samples.csv` (a grid's `sweep.csv`): the run's index, its matrix (Sobol
-/// designs), the varied fields' values, then the summary columns of `sweep.csv`.
+/// The text of `samples.csv` (a grid's `sweep.csv`): the run's index (`sample`, a grid's
+/// `point`), its matrix (Sobol designs), the varied fields' values (a column each, named by
+/// its key path), then the summary columns ([`SUMMARY_COLUMNS`], with
+/// [`SOIL_SUMMARY_COLUMNS`] before `failure` when every run is of the soil model).
 #[must_use]
 pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
     let layout = TableLayout::of(study, rows);
@@ -220,7 +224,7 @@ pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
             if index > 0 {
                 text.push(',');
             }
-            push_field(&mut text, column, f64::NAN, &r.summary);
+            push_field(&mut text, column, &r.summary);
         }
         text.push('\n');
     }
@@ -229,7 +233,8 @@ pub fn samples_csv(study: &Study, rows: &[SampleRow]) -> String {
 
 /// Writes the table of runs as Parquet (`samples.parquet`, a grid's `sweep.parquet`): the
 /// columns of [`samples_csv`], typed (the index `INT64`, the matrix text, the values and
-/// numbers `DOUBLE`, as `sweep.parquet`), with the scenario and its hash as metadata.
+/// numbers `DOUBLE`, counts `INT64`, `completed` and `immobilised` `BOOLEAN`, `failure`
+/// UTF-8 text, empty if the run completed), with the scenario and its hash as metadata.
 ///
 /// # Errors
 /// [`ScenarioError::Io`].
@@ -249,10 +254,7 @@ pub fn write_samples_parquet(path: &Path, study: &Study, rows: &[SampleRow]) -> 
         out.push(Column { name: label.into(), data: ColumnData::F64(rows.iter().map(|r| r.values[j]).collect()) });
     }
     for column in layout.columns {
-        out.push(Column {
-            name: column.name.to_string(),
-            data: column_data(column, rows.iter().map(|r| (f64::NAN, &r.summary))),
-        });
+        out.push(Column { name: column.name.to_string(), data: column_data(column, rows.iter().map(|r| &r.summary)) });
     }
     columnar::write_table(path, &out, &scenario_metadata(study.scenario_toml(), study.kind()))
 }
@@ -263,7 +265,7 @@ pub fn write_samples_parquet(path: &Path, study: &Study, rows: &[SampleRow]) -> 
 struct TableLayout {
     index: &'static str,
     sobol: bool,
-    columns: Vec<&'static SweepColumn>,
+    columns: Vec<&'static SummaryColumn>,
 }
 
 impl TableLayout {

@@ -11,6 +11,7 @@
 //! order ([`shard`]) and give the same bytes.
 
 pub mod aggregate;
+mod columns;
 mod config;
 mod fields;
 pub mod files;
@@ -111,9 +112,9 @@ impl Study {
     /// fault and, for a value outside a field's range, the field's own rule.
     pub fn new(scenario: &Scenario, kind: FrictionKind) -> Result<Self, ScenarioError> {
         if scenario.monte_carlo.is_none()
-            && let Some(crate::SweepConfig::Grid(axes)) = &scenario.sweep
+            && let Some(sweep) = &scenario.sweep
         {
-            return Self::grid(scenario, axes, kind);
+            return Self::grid(scenario, &sweep.axis, kind);
         }
         let config = scenario
             .monte_carlo

@@ -2,8 +2,8 @@
 
 use rover_scenarios::monte_carlo::Study;
 use rover_scenarios::{
-    Discard, FrictionKind, InputConfig, RunObserver, Scenario, ScenarioError, SweepAxis, SweepConfig, TerrainConfig,
-    builtin, prepare, run,
+    Discard, FrictionKind, InputConfig, RunObserver, Scenario, ScenarioError, SweepAxis, TerrainConfig, builtin,
+    prepare, run,
 };
 use rover_sim::Snapshot;
 
@@ -120,10 +120,7 @@ fn closed_loop_bad_input_names_the_field() {
 
 /// The one axis of the slope sweep's grid.
 fn slope_axis(scenario: &mut Scenario) -> &mut SweepAxis {
-    match scenario.sweep.as_mut() {
-        Some(SweepConfig::Grid(axes)) => &mut axes[0],
-        other => panic!("the slope sweep is a grid: {other:?}"),
-    }
+    &mut scenario.sweep.as_mut().expect("the slope sweep's grid").axis[0]
 }
 
 #[test]

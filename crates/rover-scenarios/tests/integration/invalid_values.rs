@@ -137,8 +137,8 @@ static DOCUMENTS: LazyLock<Vec<(String, Table)>> = LazyLock::new(|| {
     common::coverage_scenarios()
         .into_iter()
         .map(|(label, mut scenario)| {
-            if let Some(rover_scenarios::SweepConfig::Grid(axes)) = scenario.sweep.as_mut() {
-                for axis in axes {
+            if let Some(sweep) = scenario.sweep.as_mut() {
+                for axis in &mut sweep.axis {
                     if let (Some(from), Some(to)) = (axis.from, axis.to) {
                         axis.step = Some((to - from) / 2.0);
                     }
@@ -396,5 +396,42 @@ fn ranges_that_depend_on_another_key_name_the_key_and_its_value() {
     ] {
         let err = set(name, edits);
         assert!(err.starts_with(expect), "{name} {edits:?}: {err}");
+    }
+}
+
+#[test]
+fn the_old_slope_sweep_keys_are_refused_naming_the_grid_axis_to_write_instead() {
+    // A file from before the slope sweep became a grid: its four keys under [sweep].
+    let grid = to_toml(&rover_scenarios::builtin("slope-sweep").unwrap()).unwrap();
+    let axis = "[[sweep.axis]]\npath = \"environment.terrain.slope_deg\"\nfrom = 0.0\nto = 35.0\nstep = 1.0\n";
+    assert!(grid.ends_with(axis), "{grid}");
+    let shorthand = "[sweep]\nfrom_deg = 0.0\nto_deg = 35.0\nstep_deg = 1.0\nuphill_deg = 90.0\n";
+    let old = grid.replace(axis, shorthand);
+    let line = old[..old.find("[sweep]").unwrap()].lines().count() + 1;
+    let message = from_toml(&old, "old.toml").unwrap_err().to_string();
+    assert_eq!(
+        message,
+        format!(
+            "old.toml: sweep: `from_deg`, `to_deg`, `step_deg`, `uphill_deg`: the old slope-sweep shorthand, no longer \
+             read (a slope sweep is a grid of one axis now). Write instead of it [[sweep.axis]] with path = \
+             \"environment.terrain.slope_deg\", from = 0.0, to = 35.0, step = 1.0 (one key a line), and put \
+             uphill_deg = 90.0 in [environment.terrain] beside kind = \"inclined-plane\" (its slope_deg is replaced \
+             at each point; docs/monte-carlo.md) (line {line}, column 1)"
+        )
+    );
+    // Each key alone is refused by name, beside axes too; the numbers it lacks are named.
+    for key in ["from_deg", "to_deg", "step_deg", "uphill_deg"] {
+        let text = format!("{grid}\n[sweep]\n{key} = 1.0\n").replace(axis, "");
+        let text = format!("{text}\n{axis}");
+        let message = from_toml(&text, "old.toml").unwrap_err().to_string();
+        assert!(message.starts_with(&format!("old.toml: sweep: `{key}`: the old slope-sweep shorthand")), "{message}");
+        assert!(message.contains("path = \"environment.terrain.slope_deg\""), "{message}");
+        assert!(!message.contains('\n'), "{message}");
+        if key != "uphill_deg" {
+            assert!(
+                message.contains("put uphill_deg = <direction of steepest ascent, deg from north> in"),
+                "{message}"
+            );
+        }
     }
 }

@@ -208,26 +208,38 @@ fn sobol_indices_of_an_additive_response_match_the_variance_shares() {
 }
 
 fn axis(path: &str, from: f64, to: f64, step: f64) -> rover_scenarios::SweepAxis {
-    rover_scenarios::SweepAxis { path: path.into(), values: None, from: Some(from), to: Some(to), step: Some(step) }
+    rover_scenarios::SweepAxis::range(path, from, to, step)
 }
 
 #[test]
-fn the_slope_sweep_as_one_grid_axis_gives_the_same_runs() {
-    // The slope sweep's four keys are a shorthand for one axis on the inclined plane's slope.
-    use rover_scenarios::SweepConfig;
-    let mut legacy = builtin("slope-sweep").unwrap();
-    legacy.sweep = Some(SweepConfig::slope(0.0, 30.0, 10.0, 90.0));
-    let dir = std::env::temp_dir().join(format!("rover-grid-legacy-{}", std::process::id()));
-    let rows = rover_scenarios::sweep::run_sweep(&legacy, FrictionKind::Slip, &dir).unwrap();
-    std::fs::remove_dir_all(&dir).unwrap();
-    let mut grid = builtin("slope-sweep").unwrap();
-    grid.sweep = Some(SweepConfig::Grid(vec![axis("environment.terrain.slope_deg", 0.0, 30.0, 10.0)]));
-    let study = Study::new(&grid, FrictionKind::Slip).unwrap();
-    assert!(study.is_grid() && study.runs() == 4);
-    for (point, (slope, summary)) in rows.iter().enumerate() {
-        let row = study.run_quietly(point).unwrap();
-        assert_eq!(row.values, vec![*slope]);
-        assert_eq!(&row.summary, summary, "slope {slope}");
+fn the_slope_sweeps_points_are_the_runs_on_the_plane_at_each_slope_set_by_hand() {
+    // The paper's slope sweeps are one grid axis on the inclined plane's slope. Each point
+    // must be the very run the slope shorthand gave before the grid (the scenario on a plane
+    // rising towards its `uphill_deg`: 90 for slope-sweep, 0 for soil-slope-sweep, at the
+    // point's slope), every number of its summary bit for bit.
+    use rover_scenarios::{Discard, SLOPE_PATH, TerrainConfig, run};
+    let cases = [
+        ("slope-sweep", FrictionKind::Slip, 90.0, [(0, 0.0), (12, 12.0), (30, 30.0)]),
+        ("slope-sweep", FrictionKind::Torque, 90.0, [(0, 0.0), (10, 10.0), (35, 35.0)]),
+        ("soil-slope-sweep", FrictionKind::Soil, 0.0, [(0, 0.0), (2, 10.0), (6, 30.0)]),
+        ("soil-slope-sweep", FrictionKind::Slip, 0.0, [(1, 5.0), (3, 15.0), (6, 30.0)]),
+    ];
+    for (name, kind, uphill_deg, points) in cases {
+        let scenario = builtin(name).unwrap();
+        let study = Study::new(&scenario, kind).unwrap();
+        assert_eq!(study.labels(), [SLOPE_PATH], "{name}");
+        for (point, slope_deg) in points {
+            let row = study.run_quietly(point).unwrap();
+            assert_eq!(row.values, [slope_deg], "{name} point {point}");
+            let mut by_hand = scenario.clone();
+            by_hand.sweep = None;
+            by_hand.environment.terrain = TerrainConfig::InclinedPlane { slope_deg, uphill_deg };
+            let summary = run(&by_hand, kind, &mut Discard).unwrap();
+            assert_eq!(row.summary, summary, "{name} / {kind} at {slope_deg} deg");
+            // As written (-0 and 0 apart, NaN equal to itself): the same bits.
+            let json = |s: &rover_scenarios::RunSummary| serde_json::to_string(s).unwrap();
+            assert_eq!(json(&row.summary), json(&summary), "{name} / {kind} at {slope_deg} deg");
+        }
     }
 }
 
@@ -238,7 +250,7 @@ fn grid_axes_combine_last_fastest_and_bad_axes_are_refused_by_entry() {
     scenario.duration = 1.0;
     let listed =
         SweepAxis { path: "rover.mass".into(), values: Some(vec![2.0, 3.0]), from: None, to: None, step: None };
-    scenario.sweep = Some(SweepConfig::Grid(vec![listed.clone(), axis("rover.cog_height", 0.05, 0.15, 0.05)]));
+    scenario.sweep = Some(SweepConfig { axis: vec![listed.clone(), axis("rover.cog_height", 0.05, 0.15, 0.05)] });
     let study = Study::new(&scenario, FrictionKind::Torque).unwrap();
     let points: Vec<Vec<f64>> = (0..study.runs()).map(|i| study.values(i)).collect();
     let expected: Vec<Vec<f64>> = [2.0, 3.0].iter().flat_map(|&m| [0.05, 0.1, 0.15].map(|h| vec![m, h])).collect();
@@ -248,7 +260,7 @@ fn grid_axes_combine_last_fastest_and_bad_axes_are_refused_by_entry() {
     }
     let refused = |axes: Vec<SweepAxis>| {
         let mut s = scenario.clone();
-        s.sweep = Some(SweepConfig::Grid(axes));
+        s.sweep = Some(SweepConfig { axis: axes });
         invalid_path(Study::new(&s, FrictionKind::Torque).unwrap_err())
     };
     let message = refused(vec![axis("rover.mass", -1.0, 2.0, 1.0)]);

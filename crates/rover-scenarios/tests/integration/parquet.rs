@@ -1,7 +1,7 @@
 //! The Parquet files (`columnar`): the time series against the in-memory columns and the CSV
 //! header, bit for bit, read back with the `parquet` crate's own reader; tables of every
 //! column type; the same bytes for the same input; atomic writes that leave nothing behind on
-//! failure; the sweep table with the columns of `sweep.csv`.
+//! failure; a grid's table of runs with the columns of its `sweep.csv`.
 
 use std::path::{Path, PathBuf};
 
@@ -12,8 +12,13 @@ use rover_scenarios::columnar::{
     self, CREATED_BY, Column, ColumnData, ParquetTimeseriesWriter, ROW_GROUP_ROWS, SCENARIO_HASH_KEY,
     SCENARIO_TOML_KEY, read_table,
 };
+use rover_scenarios::monte_carlo::files::{samples_csv, write_samples_parquet};
+use rover_scenarios::monte_carlo::{SampleRow, Study};
 use rover_scenarios::output::{RowLayout, TimeseriesColumns};
-use rover_scenarios::{FrictionKind, RunObserver, RunSummary, ScenarioError, builtin, run, run_to_dir, sweep, to_toml};
+use rover_scenarios::{
+    FrictionKind, RunObserver, RunSummary, SLOPE_PATH, ScenarioError, SweepAxis, SweepConfig, builtin, run, run_to_dir,
+    to_toml,
+};
 use rover_sim::{Snapshot, WheelSnapshot};
 
 /// A fresh, empty folder of this test's own.
@@ -295,7 +300,7 @@ fn a_writer_dropped_before_finish_leaves_nothing() {
 }
 
 /// Summaries of three runs, one of them of the soil model, one that failed with a quoted reason.
-fn summaries() -> Vec<(f64, RunSummary)> {
+fn summaries() -> Vec<RunSummary> {
     let base = r#""scenario":"s","friction":"slip","tyre":"t","integrator":"i","sim_time_s":12.25,"steps":3,
         "integrator_steps":4,"rejected_steps":0,"rhs_evals":9,"waypoints_reached":3,"waypoints_total":7,
         "max_sideslip_deg":1.5e-7,"max_cross_track_m":0.1,"mean_slip_turning":0.3333333333333333,
@@ -305,31 +310,41 @@ fn summaries() -> Vec<(f64, RunSummary)> {
         "immobilised_at_s":4.0,"immobilised_cause":"embedded"}"#;
     let parse = |extra: &str| serde_json::from_str::<RunSummary>(&format!("{{{base},{extra}}}")).unwrap();
     vec![
-        (-5.0, parse(r#""completed":true,"failure":null"#)),
-        (0.0, parse(r#""completed":false,"failure":"stopped \"here\", then""#)),
-        (12.5, parse(&format!(r#""completed":false,"failure":"immobilised",{soil}"#))),
+        parse(r#""completed":true,"failure":null"#),
+        parse(r#""completed":false,"failure":"stopped \"here\", then""#),
+        parse(&format!(r#""completed":false,"failure":"immobilised",{soil}"#)),
     ]
 }
 
 #[test]
-fn the_sweep_table_has_the_columns_of_sweep_csv_typed() {
+fn a_grids_table_has_the_columns_of_its_sweep_csv_typed() {
     let dir = scratch("sweep");
-    let rows = summaries();
+    let mut scenario = builtin("serpentine-3d").unwrap();
+    let slopes =
+        SweepAxis { path: SLOPE_PATH.into(), values: Some(vec![-5.0, 0.0, 12.5]), from: None, to: None, step: None };
+    scenario.sweep = Some(SweepConfig { axis: vec![slopes] });
+    let study = Study::new(&scenario, FrictionKind::Slip).unwrap();
+    let rows: Vec<SampleRow> = summaries()
+        .into_iter()
+        .enumerate()
+        .map(|(sample, summary)| SampleRow { sample, values: study.values(sample), summary })
+        .collect();
     let mut soil_rows = rows.clone();
-    for (_, s) in &mut soil_rows {
-        s.soil = rows[2].1.soil.clone();
+    for row in &mut soil_rows {
+        row.summary.soil = rows[2].summary.soil.clone();
     }
     for (rows, soil) in [(rows, false), (soil_rows, true)] {
-        sweep::write_table(&dir.join("sweep.csv"), &rows).unwrap();
-        sweep::write_table_parquet(&dir.join("sweep.parquet"), &rows, &metadata("name = \"s\"")).unwrap();
+        std::fs::write(dir.join("sweep.csv"), samples_csv(&study, &rows)).unwrap();
+        write_samples_parquet(&dir.join("sweep.parquet"), &study, &rows).unwrap();
         let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
         let (table, pairs) = read_table(&dir.join("sweep.parquet")).unwrap();
-        assert_eq!(pairs, metadata("name = \"s\""));
+        assert_eq!(pairs, columnar::scenario_metadata(study.scenario_toml(), FrictionKind::Slip));
         let names: Vec<&str> = table.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(names.join(","), csv.lines().next().unwrap());
-        assert_eq!(names.len(), if soil { 14 } else { 12 });
+        assert_eq!(names.len(), if soil { 15 } else { 13 });
         let column = |name: &str| &table.iter().find(|c| c.name == name).unwrap().data;
-        assert_eq!(column("slope_deg"), &ColumnData::F64(vec![-5.0, 0.0, 12.5]));
+        assert_eq!(column("point"), &ColumnData::I64(vec![0, 1, 2]));
+        assert_eq!(column(SLOPE_PATH), &ColumnData::F64(vec![-5.0, 0.0, 12.5]));
         assert_eq!(column("completed"), &ColumnData::Bool(vec![true, false, false]));
         assert_eq!(column("waypoints_reached"), &ColumnData::I64(vec![3, 3, 3]));
         assert_eq!(column("load_unconverged_steps"), &ColumnData::I64(vec![17, 17, 17]));

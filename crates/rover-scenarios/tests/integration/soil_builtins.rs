@@ -3,8 +3,10 @@
 //! validate with every model and run as the physics says they should.
 
 use rover_scenarios::monte_carlo::Study;
+use rover_scenarios::monte_carlo::files::{SOIL_SUMMARY_COLUMNS, SUMMARY_COLUMNS, samples_csv};
 use rover_scenarios::{
-    Discard, FrictionKind, InputConfig, RunSummary, SLOPE_PATH, TerrainConfig, builtin, from_toml, run, sweep,
+    Discard, FrictionKind, InputConfig, RunSummary, SLOPE_PATH, SweepAxis, SweepConfig, TerrainConfig, builtin,
+    from_toml, run,
 };
 
 fn soil_run(name: &str, kind: FrictionKind) -> RunSummary {
@@ -106,39 +108,31 @@ fn on_soil_a_steeper_climb_costs_more_and_the_steepest_fails() {
 #[test]
 fn a_soil_sweep_table_gives_each_slopes_largest_sinkage_and_whether_it_stuck() {
     // The rows of sweep.csv, by the rows' summaries: a soil sweep adds `max_sinkage_m` and
-    // `immobilised` before `failure`; a rigid sweep's columns are unchanged.
-    let scenario = builtin("soil-slope-sweep").unwrap();
-    let config = scenario.sweep.clone().unwrap();
-    let rows = |kind: FrictionKind| -> Vec<(f64, RunSummary)> {
-        [0.0, 30.0]
-            .iter()
-            .map(|&slope| (slope, run(&sweep::at_slope(&scenario, &config, slope), kind, &mut Discard).unwrap()))
-            .collect()
-    };
-    let dir = std::env::temp_dir().join(format!("rover-soil-sweep-table-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // `immobilised` before `failure`; a rigid sweep has the summary columns alone.
+    let mut scenario = builtin("soil-slope-sweep").unwrap();
+    let slopes = SweepAxis { path: SLOPE_PATH.into(), values: Some(vec![0.0, 30.0]), from: None, to: None, step: None };
+    scenario.sweep = Some(SweepConfig { axis: vec![slopes] });
     let table = |kind: FrictionKind| {
-        let path = dir.join(format!("{kind}.csv"));
-        sweep::write_table(&path, &rows(kind)).unwrap();
-        std::fs::read_to_string(path).unwrap()
+        let study = Study::new(&scenario, kind).unwrap();
+        let rows: Vec<_> = (0..study.runs()).map(|point| study.run_quietly(point).unwrap()).collect();
+        samples_csv(&study, &rows)
     };
     let soil = table(FrictionKind::Soil);
     let mut lines = soil.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let expected: Vec<&str> = sweep::SWEEP_COLUMNS[..11]
-        .iter()
-        .chain(&sweep::SOIL_SWEEP_COLUMNS)
-        .chain(std::iter::once(&"failure"))
-        .copied()
-        .collect();
+    let (summary, failure) = SUMMARY_COLUMNS.split_at(SUMMARY_COLUMNS.len() - 1);
+    let expected: Vec<&str> =
+        ["point", SLOPE_PATH].iter().chain(summary).chain(&SOIL_SUMMARY_COLUMNS).chain(failure).copied().collect();
     assert_eq!(header, expected);
+    let column = |name: &str| header.iter().position(|&c| c == name).unwrap();
+    let (sinkage, immobilised) = (column("max_sinkage_m"), column("immobilised"));
     let level: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert!(level[11].parse::<f64>().unwrap() > 0.0 && level[12] == "false", "{level:?}");
+    assert!(level[sinkage].parse::<f64>().unwrap() > 0.0 && level[immobilised] == "false", "{level:?}");
     let steep: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(steep[12], "true", "{steep:?}");
+    assert_eq!(steep[immobilised], "true", "{steep:?}");
     let rigid = table(FrictionKind::Slip);
-    assert_eq!(rigid.lines().next().unwrap(), sweep::SWEEP_COLUMNS.join(","));
-    std::fs::remove_dir_all(&dir).unwrap();
+    let rigid_header: Vec<&str> = ["point", SLOPE_PATH].iter().chain(&SUMMARY_COLUMNS).copied().collect();
+    assert_eq!(rigid.lines().next().unwrap(), rigid_header.join(","));
 }
 
 #[test]

@@ -40,22 +40,18 @@ pub fn coverage_scenarios() -> Vec<(String, Scenario)> {
     out.push(("serpentine-mc with a choice".into(), s));
     // A grid of two axes, one listed and one a range.
     let mut s = builtin("serpentine-3d").unwrap();
-    s.sweep = Some(rover_scenarios::SweepConfig::Grid(vec![
-        rover_scenarios::SweepAxis {
-            path: "environment.terrain.slope_deg".into(),
-            values: None,
-            from: Some(0.0),
-            to: Some(20.0),
-            step: Some(10.0),
-        },
-        rover_scenarios::SweepAxis {
-            path: "rover.wheels[*].tyre.mu_max".into(),
-            values: Some(vec![0.5, 1.0]),
-            from: None,
-            to: None,
-            step: None,
-        },
-    ]));
+    s.sweep = Some(rover_scenarios::SweepConfig {
+        axis: vec![
+            rover_scenarios::SweepAxis::range("environment.terrain.slope_deg", 0.0, 20.0, 10.0),
+            rover_scenarios::SweepAxis {
+                path: "rover.wheels[*].tyre.mu_max".into(),
+                values: Some(vec![0.5, 1.0]),
+                from: None,
+                to: None,
+                step: None,
+            },
+        ],
+    });
     out.push(("a grid of slope and friction".into(), s));
     for label in rover_friction::TyreSpec::MODEL_NAMES.iter().copied().chain(["burckhardt:snow", "magic-formula:wet"]) {
         let mut s = straight();
