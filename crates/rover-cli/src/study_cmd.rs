@@ -73,6 +73,16 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
     rover_scenarios::ensure_output_dir(&request.out.join(request.name))?;
     for study in &studies {
         let dir = request.result_dir(study);
+        // `--friction both` stopped in its second study: the first, finished, stays as it is.
+        if request.resume
+            && shard.is_none()
+            && let Some(aggregate) = finished_results(study, &dir, request)
+        {
+            if !request.quiet {
+                print_study(&aggregate, &dir, "(kept from the earlier run)");
+            }
+            continue;
+        }
         let runs = shard.map_or(study.runs(), |s| s.samples(study.runs()).count());
         let bar = progress_bar_with(request.quiet, runs as u64, "{bar:40} {pos}/{len} {per_sec} eta {eta} {msg}");
         let started = std::time::Instant::now();
@@ -135,6 +145,23 @@ pub(crate) fn run(scenario: &Scenario, request: &StudyRequest<'_>) -> Result<Exi
     // Runs that miss their goal are the study's result, not a failure of the command (a
     // Slurm array task's exit code gates the merge job).
     Ok(ExitCode::SUCCESS)
+}
+
+/// The aggregate of the results of `study` that an earlier command finished in `dir`: its
+/// page (written last) is there, no journal is left, the table is there (in every format
+/// asked for, with the time series if asked for) and `aggregate.json` is of this very study.
+fn finished_results(study: &Study, dir: &Path, request: &StudyRequest<'_>) -> Option<Aggregate> {
+    let table = dir.join(study.table_name());
+    let complete = dir.join("report.html").is_file()
+        && !journal_path(dir, None).exists()
+        && table.is_file()
+        && (request.format != Format::Parquet || table.with_extension(Format::Parquet.extension()).is_file())
+        && (!request.timeseries || dir.join("timeseries").is_dir());
+    if !complete {
+        return None;
+    }
+    let aggregate: Aggregate = serde_json::from_str(&std::fs::read_to_string(dir.join("aggregate.json")).ok()?).ok()?;
+    (aggregate.scenario_hash == study.hash()).then_some(aggregate)
 }
 
 /// `rover merge OUT PART...`.

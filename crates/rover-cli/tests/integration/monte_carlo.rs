@@ -324,3 +324,36 @@ fn ctrl_c_keeps_the_finished_runs_and_resume_completes_the_same_study() {
     assert_same_files(&whole.join("study").join("slip"), &result);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn resume_keeps_a_study_that_had_finished_and_runs_the_one_that_had_not() {
+    // `--friction both` stopped before the torque model's study: the slip model's finished
+    // study is kept as it is (not run again, its files not rewritten), the torque one runs.
+    let dir = temp_dir("resume-finished");
+    let file = study_file(&dir, "study", 4, &[]);
+    let file = file.to_str().unwrap();
+    let out = dir.join("out");
+    let run = |resume: bool| {
+        let mut args = vec!["run", file, "--friction", "both", "--out", out.to_str().unwrap()];
+        if resume {
+            args.push("--resume");
+        }
+        let output = rover(&args, &[]);
+        ok(&output);
+        String::from_utf8(output.stdout).unwrap()
+    };
+    run(false);
+    let (slip, torque) = (out.join("study").join("slip"), out.join("study").join("torque"));
+    let whole_torque = files(&torque);
+    std::fs::remove_dir_all(&torque).unwrap();
+    let modified = |path: &Path| std::fs::metadata(slip.join(path)).unwrap().modified().unwrap();
+    let first_written: Vec<_> = files(&slip).into_keys().map(|p| (modified(&p), p)).collect();
+    let printed = run(true);
+    let kept = printed.lines().find(|l| l.contains("/ slip:")).unwrap_or_default();
+    assert!(kept.contains("(kept from the earlier run)"), "{printed}");
+    for (time, path) in &first_written {
+        assert_eq!(modified(path), *time, "{} rewritten", path.display());
+    }
+    assert_eq!(files(&torque), whole_torque, "the torque study run again, the same files");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
