@@ -136,9 +136,10 @@ impl PaperSweep {
     /// sweep is read back from there instead of run again, and an unfinished one continues
     /// from its journal.
     fn run(&self, resume: bool, progress: &dyn Progress) -> Result<Vec<(f64, RunSummary)>, ReportError> {
+        // A slope sweep's one axis is the slope.
+        let slope = |values: &[f64]| values.first().copied().unwrap_or(f64::NAN);
         let advance = |sample: usize| {
-            let slope = self.study.values(sample)[0];
-            progress.advance(&format!("{} / {slope} deg", self.label));
+            progress.advance(&format!("{} / {} deg", self.label, slope(&self.study.values(sample))));
         };
         let whole = Shard::new(1, 1, "the paper's sweeps")?;
         let part = self.dir.join("parts").join(whole.file_name());
@@ -161,7 +162,7 @@ impl PaperSweep {
                 rows
             }
         };
-        Ok(rows.into_iter().map(|row| (row.values[0], row.summary)).collect())
+        Ok(rows.into_iter().map(|row| (slope(&row.values), row.summary)).collect())
     }
 
     /// The rows of this very study (the same scenario, model and points) that the part file
