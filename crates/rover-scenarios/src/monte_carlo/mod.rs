@@ -11,6 +11,7 @@
 //! order ([`shard`]) and give the same bytes.
 
 pub mod aggregate;
+mod columns;
 mod config;
 mod fields;
 pub mod files;
@@ -111,9 +112,9 @@ impl Study {
     /// fault and, for a value outside a field's range, the field's own rule.
     pub fn new(scenario: &Scenario, kind: FrictionKind) -> Result<Self, ScenarioError> {
         if scenario.monte_carlo.is_none()
-            && let Some(crate::SweepConfig::Grid(axes)) = &scenario.sweep
+            && let Some(sweep) = &scenario.sweep
         {
-            return Self::grid(scenario, axes, kind);
+            return Self::grid(scenario, &sweep.axis, kind);
         }
         let config = scenario
             .monte_carlo
@@ -497,7 +498,13 @@ impl Study {
             }
         };
         for (k, &value) in values.iter().enumerate() {
-            let key = if axis.values.is_some() { format!("values[{k}]") } else { "from".into() };
+            // A range's values run from `from` towards `to`: past its first, a value outside
+            // the field's range is one that `to` lets in.
+            let key = match (&axis.values, k) {
+                (Some(_), _) => format!("values[{k}]"),
+                (None, 0) => "from".into(),
+                (None, _) => "to".into(),
+            };
             self.check_value(&at(&key), &label, &target, value)?;
         }
         let description = match (&axis.values, axis.from, axis.to, axis.step) {

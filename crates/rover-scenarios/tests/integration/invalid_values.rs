@@ -132,13 +132,17 @@ fn numbers(value: &Value, steps: &mut Vec<Step>, tyre_model: Option<&str>, out: 
     }
 }
 
-/// The scenarios, as TOML documents; sweeps cut to three points to keep the test fast.
+/// The scenarios, as TOML documents; the ranges of grids cut to three points to keep the test fast.
 static DOCUMENTS: LazyLock<Vec<(String, Table)>> = LazyLock::new(|| {
     common::coverage_scenarios()
         .into_iter()
         .map(|(label, mut scenario)| {
-            if let Some(sweep) = scenario.sweep.as_mut().and_then(rover_scenarios::SweepConfig::as_slope_mut) {
-                sweep.step_deg = (sweep.to_deg - sweep.from_deg) / 2.0;
+            if let Some(sweep) = scenario.sweep.as_mut() {
+                for axis in &mut sweep.axis {
+                    if let (Some(from), Some(to)) = (axis.from, axis.to) {
+                        axis.step = Some((to - from) / 2.0);
+                    }
+                }
             }
             (label, to_toml(&scenario).unwrap().parse::<Table>().unwrap())
         })
@@ -259,7 +263,7 @@ fn every_number_of_every_file_rejects_nan_infinities_and_its_range_edges_naming_
         "input.autopilot.guidance.lookahead",
         "simulation.slip_integrator.max_jacobian_age",
         "environment.terrain.dx",
-        "sweep.step_deg",
+        "sweep.axis[0].step",
     ] {
         assert!(LEAVES.iter().any(|l| l.path == path), "{path} not walked");
     }
@@ -310,7 +314,7 @@ fn documented_ranges_are_known_for_the_keys_that_have_one() {
         ("rover.wheels[1].tyre.c", Range::Between(1.0, 2.0)),
         ("environment.terrain.slope_deg", Range::Between(-90.0, 90.0)),
         ("simulation.control_period", Range::Positive),
-        ("sweep.step_deg", Range::Positive),
+        ("sweep.axis[0].step", Range::Positive),
     ] {
         let leaf = LEAVES.iter().find(|l| l.path == path).unwrap_or_else(|| panic!("{path}"));
         assert_eq!(leaf.range, Some(range), "{path}");
@@ -383,10 +387,51 @@ fn ranges_that_depend_on_another_key_name_the_key_and_its_value() {
             &[("control_period = 0.01\nacceptance_radius", "control_period = 0.02\nacceptance_radius")],
             "input.autopilot.control_period: must equal simulation.control_period (0.01), got 0.02",
         ),
-        ("slope-sweep", &[("to_deg = 35.0", "to_deg = -1.0")], "sweep.to_deg: must be at least sweep.from_deg"),
-        ("slope-sweep", &[("step_deg = 1.0", "step_deg = 0.001")], "sweep.step_deg: must give at most 10 000 runs"),
+        ("slope-sweep", &[("\nto = 35.0", "\nto = -1.0")], "sweep.axis[0].to: must be at least from = 0, got -1"),
+        (
+            "slope-sweep",
+            &[("\nto = 35.0", "\nto = 90.0")],
+            "sweep.axis[0].to: 90 is outside the valid range of environment.terrain.slope_deg",
+        ),
     ] {
         let err = set(name, edits);
         assert!(err.starts_with(expect), "{name} {edits:?}: {err}");
+    }
+}
+
+#[test]
+fn the_old_slope_sweep_keys_are_refused_naming_the_grid_axis_to_write_instead() {
+    // A file from before the slope sweep became a grid: its four keys under [sweep].
+    let grid = to_toml(&rover_scenarios::builtin("slope-sweep").unwrap()).unwrap();
+    let axis = "[[sweep.axis]]\npath = \"environment.terrain.slope_deg\"\nfrom = 0.0\nto = 35.0\nstep = 1.0\n";
+    assert!(grid.ends_with(axis), "{grid}");
+    let shorthand = "[sweep]\nfrom_deg = 0.0\nto_deg = 35.0\nstep_deg = 1.0\nuphill_deg = 90.0\n";
+    let old = grid.replace(axis, shorthand);
+    let line = old[..old.find("[sweep]").unwrap()].lines().count() + 1;
+    let message = from_toml(&old, "old.toml").unwrap_err().to_string();
+    assert_eq!(
+        message,
+        format!(
+            "old.toml: sweep: `from_deg`, `to_deg`, `step_deg`, `uphill_deg`: the old slope-sweep shorthand, no longer \
+             read (a slope sweep is a grid of one axis now). Write instead of it [[sweep.axis]] with path = \
+             \"environment.terrain.slope_deg\", from = 0.0, to = 35.0, step = 1.0 (one key a line), and put \
+             uphill_deg = 90.0 in [environment.terrain] beside kind = \"inclined-plane\" (its slope_deg is replaced \
+             at each point; docs/monte-carlo.md) (line {line}, column 1)"
+        )
+    );
+    // Each key alone is refused by name, beside axes too; the numbers it lacks are named.
+    for key in ["from_deg", "to_deg", "step_deg", "uphill_deg"] {
+        let text = format!("{grid}\n[sweep]\n{key} = 1.0\n").replace(axis, "");
+        let text = format!("{text}\n{axis}");
+        let message = from_toml(&text, "old.toml").unwrap_err().to_string();
+        assert!(message.starts_with(&format!("old.toml: sweep: `{key}`: the old slope-sweep shorthand")), "{message}");
+        assert!(message.contains("path = \"environment.terrain.slope_deg\""), "{message}");
+        assert!(!message.contains('\n'), "{message}");
+        if key != "uphill_deg" {
+            assert!(
+                message.contains("put uphill_deg = <direction of steepest ascent, deg from north> in"),
+                "{message}"
+            );
+        }
     }
 }

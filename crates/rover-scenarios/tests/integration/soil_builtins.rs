@@ -2,7 +2,12 @@
 //! `soil-slope-sweep` (a short climb swept over slopes on a soil laid as ground) parse,
 //! validate with every model and run as the physics says they should.
 
-use rover_scenarios::{Discard, FrictionKind, InputConfig, RunSummary, TerrainConfig, builtin, from_toml, run, sweep};
+use rover_scenarios::monte_carlo::Study;
+use rover_scenarios::monte_carlo::files::{SOIL_SUMMARY_COLUMNS, SUMMARY_COLUMNS, samples_csv};
+use rover_scenarios::{
+    Discard, FrictionKind, InputConfig, RunSummary, SLOPE_PATH, SweepAxis, SweepConfig, TerrainConfig, builtin,
+    from_toml, run,
+};
 
 fn soil_run(name: &str, kind: FrictionKind) -> RunSummary {
     run(&builtin(name).unwrap(), kind, &mut Discard).unwrap_or_else(|e| panic!("{name} / {kind}: {e}"))
@@ -64,14 +69,16 @@ fn the_rover_gets_through_the_sand_trap_and_pays_for_it() {
 #[test]
 fn the_soil_slope_sweep_climbs_straight_up_a_soil_laid_as_ground() {
     let scenario = builtin("soil-slope-sweep").unwrap();
-    let sweep_config = scenario.sweep.expect("a sweep");
-    let slopes = sweep::slopes(&sweep_config).unwrap();
+    let study = Study::new(&scenario, FrictionKind::Soil).unwrap();
+    assert_eq!(study.labels(), [SLOPE_PATH]);
+    let slopes: Vec<f64> = (0..study.runs()).map(|point| study.values(point)[0]).collect();
     assert_eq!((slopes[0], *slopes.last().unwrap()), (0.0, 30.0));
     assert!(slopes.len() <= 10, "a coarse sweep: {slopes:?}");
     assert!(scenario.environment.soil.ground.as_deref().is_some_and(|g| rover_terramechanics::named(g).is_ok()));
     let InputConfig::Autopilot { waypoints, .. } = &scenario.input else { panic!("closed loop") };
-    // Straight up the slope: the waypoints lie along the uphill direction.
-    let uphill = sweep_config.as_slope().unwrap().uphill_deg.to_radians();
+    // Straight up the slope: the waypoints lie along the plane's uphill direction.
+    let TerrainConfig::InclinedPlane { uphill_deg, .. } = scenario.environment.terrain else { panic!("a plane") };
+    let uphill = uphill_deg.to_radians();
     for w in waypoints {
         assert!((w.y * uphill.cos() - w.x * uphill.sin()).abs() < 1e-12, "{w:?} off the fall line");
     }
@@ -84,10 +91,10 @@ fn on_soil_a_steeper_climb_costs_more_and_the_steepest_fails() {
     // climb slips more and draws more energy; no soil of the catalogue carries the rover up
     // 30 degrees, which the slip model climbs on rigid ground.
     let scenario = builtin("soil-slope-sweep").unwrap();
-    let config = scenario.sweep.clone().unwrap();
     let at = |slope: f64, kind: FrictionKind| {
-        let point = sweep::at_slope(&scenario, &config, slope);
-        run(&point, kind, &mut Discard).unwrap()
+        let study = Study::new(&scenario, kind).unwrap();
+        let point = (0..study.runs()).find(|&point| study.values(point) == [slope]).unwrap();
+        study.run_quietly(point).unwrap().summary
     };
     let (level, ten, thirty) =
         (at(0.0, FrictionKind::Soil), at(10.0, FrictionKind::Soil), at(30.0, FrictionKind::Soil));
@@ -101,39 +108,31 @@ fn on_soil_a_steeper_climb_costs_more_and_the_steepest_fails() {
 #[test]
 fn a_soil_sweep_table_gives_each_slopes_largest_sinkage_and_whether_it_stuck() {
     // The rows of sweep.csv, by the rows' summaries: a soil sweep adds `max_sinkage_m` and
-    // `immobilised` before `failure`; a rigid sweep's columns are unchanged.
-    let scenario = builtin("soil-slope-sweep").unwrap();
-    let config = scenario.sweep.clone().unwrap();
-    let rows = |kind: FrictionKind| -> Vec<(f64, RunSummary)> {
-        [0.0, 30.0]
-            .iter()
-            .map(|&slope| (slope, run(&sweep::at_slope(&scenario, &config, slope), kind, &mut Discard).unwrap()))
-            .collect()
-    };
-    let dir = std::env::temp_dir().join(format!("rover-soil-sweep-table-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // `immobilised` before `failure`; a rigid sweep has the summary columns alone.
+    let mut scenario = builtin("soil-slope-sweep").unwrap();
+    let slopes = SweepAxis { path: SLOPE_PATH.into(), values: Some(vec![0.0, 30.0]), from: None, to: None, step: None };
+    scenario.sweep = Some(SweepConfig { axis: vec![slopes] });
     let table = |kind: FrictionKind| {
-        let path = dir.join(format!("{kind}.csv"));
-        sweep::write_table(&path, &rows(kind)).unwrap();
-        std::fs::read_to_string(path).unwrap()
+        let study = Study::new(&scenario, kind).unwrap();
+        let rows: Vec<_> = (0..study.runs()).map(|point| study.run_quietly(point).unwrap()).collect();
+        samples_csv(&study, &rows)
     };
     let soil = table(FrictionKind::Soil);
     let mut lines = soil.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let expected: Vec<&str> = sweep::SWEEP_COLUMNS[..11]
-        .iter()
-        .chain(&sweep::SOIL_SWEEP_COLUMNS)
-        .chain(std::iter::once(&"failure"))
-        .copied()
-        .collect();
+    let (summary, failure) = SUMMARY_COLUMNS.split_at(SUMMARY_COLUMNS.len() - 1);
+    let expected: Vec<&str> =
+        ["point", SLOPE_PATH].iter().chain(summary).chain(&SOIL_SUMMARY_COLUMNS).chain(failure).copied().collect();
     assert_eq!(header, expected);
+    let column = |name: &str| header.iter().position(|&c| c == name).unwrap();
+    let (sinkage, immobilised) = (column("max_sinkage_m"), column("immobilised"));
     let level: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert!(level[11].parse::<f64>().unwrap() > 0.0 && level[12] == "false", "{level:?}");
+    assert!(level[sinkage].parse::<f64>().unwrap() > 0.0 && level[immobilised] == "false", "{level:?}");
     let steep: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(steep[12], "true", "{steep:?}");
+    assert_eq!(steep[immobilised], "true", "{steep:?}");
     let rigid = table(FrictionKind::Slip);
-    assert_eq!(rigid.lines().next().unwrap(), sweep::SWEEP_COLUMNS.join(","));
-    std::fs::remove_dir_all(&dir).unwrap();
+    let rigid_header: Vec<&str> = ["point", SLOPE_PATH].iter().chain(&SUMMARY_COLUMNS).copied().collect();
+    assert_eq!(rigid.lines().next().unwrap(), rigid_header.join(","));
 }
 
 #[test]
