@@ -53,6 +53,22 @@ struct Returned {
 }
 
 const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
+
+/// The step's growth factor for the scaled error `err` of a third-order estimate,
+/// `0.9 err^(-1/3)` within `[0.2, 5]` (5 for a zero or NaN error). Outside `[0.005, 100]`
+/// the bounds decide whatever the root (`0.9 * 0.005^(-1/3)` = 5.26 and
+/// `0.9 * 100^(-1/3)` = 0.19), so the power, a step's dearest single operation, is taken
+/// only between; closed loop most steps' errors are below. (`powf`: the standard library's
+/// `cbrt` measured slower.)
+fn step_factor(err: f64) -> f64 {
+    if err.is_nan() || err < 0.005 {
+        5.0
+    } else if err > 100.0 {
+        0.2
+    } else {
+        (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0)
+    }
+}
 const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
 
 impl Rosenbrock23 {
@@ -208,8 +224,7 @@ impl Integrator for Rosenbrock23 {
                 *k3 = step / 6.0 * (k1 - 2.0 * k2 + *k3);
             }
             let err = tol.error_norm(&self.k3, x, &self.next);
-            // (`powf`: the standard library's `cbrt` measured slower.)
-            let factor = if err > 0.0 { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
+            let factor = step_factor(err);
             if err <= 1.0 && err.is_finite() {
                 // `next` keeps the step's start, for the continuous extension.
                 std::mem::swap(&mut self.state, &mut self.next);
@@ -242,5 +257,29 @@ impl Integrator for Rosenbrock23 {
             self.returned.x.copy_from_slice(x);
         }
         Ok(stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::step_factor;
+
+    #[test]
+    fn the_step_factor_is_the_clamped_root_at_every_error() {
+        // The shortcut outside [0.005, 100] must give what the clamped power gives, bit for
+        // bit, at the thresholds, across them and at the ends (0, infinity).
+        let full = |err: f64| if err > 0.0 { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
+        let mut err = 1e-300;
+        while err < 1e300 {
+            for e in [err, 0.005, 100.0, 0.005 * (1.0 - 1e-15), 100.0 * (1.0 + 1e-15)] {
+                assert_eq!(step_factor(e).to_bits(), full(e).to_bits(), "err {e}");
+            }
+            err *= 1.37;
+        }
+        let bits = |x: f64| x.to_bits();
+        assert_eq!(bits(step_factor(0.0)), bits(5.0));
+        assert_eq!(bits(step_factor(f64::INFINITY)), bits(0.2));
+        assert_eq!(bits(step_factor(f64::NAN)), bits(5.0));
+        assert!(step_factor(0.5) > 1.0 && step_factor(2.0) < 1.0, "between, the root decides");
     }
 }
