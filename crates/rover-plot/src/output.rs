@@ -75,7 +75,12 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
     let mut prefix = std::ffi::OsString::from(".");
     prefix.push(name);
     prefix.push(".");
-    let mut file = tempfile::Builder::new().prefix(&prefix).suffix(".tmp").tempfile_in(dir).map_err(io(dir))?;
+    let mut builder = tempfile::Builder::new();
+    // A figure is readable as any file the user creates (0666 less the umask, as
+    // `File::create`), not only by its owner, tempfile's default for secrets.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut file = builder.prefix(&prefix).suffix(".tmp").tempfile_in(dir).map_err(io(dir))?;
     file.write_all(bytes).and_then(|()| file.as_file().sync_all()).map_err(io(path))?;
     file.persist(path).map(|_| ()).map_err(|e| io(path)(e.error))
 }

@@ -132,7 +132,12 @@ pub fn temporary_beside(target: &Path) -> std::io::Result<NamedTempFile> {
     let mut prefix = std::ffi::OsString::from(".");
     prefix.push(target.file_name().unwrap_or_default());
     prefix.push(".");
-    tempfile::Builder::new().prefix(&prefix).suffix(".tmp").tempfile_in(dir)
+    let mut builder = tempfile::Builder::new();
+    // A result is readable as any file the user creates (0666 less the umask, as
+    // `File::create`), not only by its owner, tempfile's default for secrets.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    builder.prefix(&prefix).suffix(".tmp").tempfile_in(dir)
 }
 
 /// The summary of a finished run, if `path` holds a complete one (summaries are written
@@ -423,6 +428,25 @@ mod tests {
         assert!(!path.exists(), "not visible before commit");
         file.commit().unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), expected);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_result_gets_the_permissions_of_any_file_the_user_creates() {
+        // Not tempfile's owner-only 0600: a colleague, a web server or a cluster's other
+        // jobs read the results as they read any file the user makes (0666 less the umask).
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("rover-atomic-mode-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("result.csv");
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"t\n0\n").unwrap();
+        file.commit().unwrap();
+        let plain = dir.join("plain.csv");
+        std::fs::File::create(&plain).unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&path), mode(&plain), "{:o} against {:o}", mode(&path), mode(&plain));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

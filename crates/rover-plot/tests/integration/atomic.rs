@@ -21,6 +21,21 @@ fn saving_replaces_an_old_file_and_leaves_no_temporary_files() {
     assert_eq!(names, ["fig.svg"]);
 }
 
+#[cfg(unix)]
+#[test]
+fn a_figure_gets_the_permissions_of_any_file_the_user_creates() {
+    // Not tempfile's owner-only 0600: a report's figures are served and shared like any
+    // file the user makes (0666 less the umask).
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch_dir("atomic_mode");
+    let path = dir.join("fig.svg");
+    wheel_figure().save(&path).unwrap();
+    let plain = dir.join("plain.txt");
+    fs::File::create(&plain).unwrap();
+    let mode = |p: &std::path::Path| fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode(&path), mode(&plain), "{:o} against {:o}", mode(&path), mode(&plain));
+}
+
 #[test]
 fn a_missing_directory_is_an_io_error_naming_the_path() {
     // The caller creates the output directory; a wrong one must be reported
