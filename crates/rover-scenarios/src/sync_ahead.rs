@@ -1,5 +1,5 @@
 //! Syncing a long file's data to disk while it is still being written: the writer asks
-//! after every MiB, a thread of its own syncs, and the sync that makes the final rename
+//! after every 128 KiB, a thread of its own syncs, and the sync that makes the final rename
 //! safe is left only the last part and the file's metadata. On the 2-core VM the final sync
 //! of a 4 MB time series took 4 to 10 ms after the last write, and under 1 ms synced ahead,
 //! the syncs ahead overlapping the formatting (docs/performance.md, "Writing the time
@@ -11,7 +11,11 @@ use std::sync::mpsc::{SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 /// Bytes written between two requests: a file shorter than this never starts the thread.
-const SYNC_EVERY: u64 = 1 << 20;
+/// The less is left for the final sync the sooner the rename: on the 2-core VM the written
+/// straight line took 17.8, 15.5 and 15.4 ms (medians of 60 alternating rounds) syncing every
+/// MiB, 128 KiB and 64 KiB. A request while a sync runs is dropped, so a slow disk sets the
+/// pace and the writer never waits.
+const SYNC_EVERY: u64 = 128 << 10;
 
 /// The syncs of one file asked for so far, and the thread that runs them.
 #[derive(Debug, Default)]
