@@ -157,9 +157,14 @@ pub fn ensure_output_dir(dir: &Path) -> Result<(), ScenarioError> {
         return Err(unusable(format!("{} is a file, not a folder", file.display())));
     }
     fs::create_dir_all(dir).map_err(|e| unusable(e.to_string()))?;
-    let probe = dir.join(".rover-write-probe");
-    fs::write(&probe, b"").map_err(|e| unusable(format!("cannot write in it: {e}")))?;
-    fs::remove_file(&probe).map_err(|e| unusable(format!("cannot remove a file in it: {e}")))
+    // A name of its own (`.rover-write-probe.XXXXXX`): shards of a study started at once in
+    // one folder (a Slurm array) probe it together, and a shared name let one remove the
+    // other's probe.
+    let probe = tempfile::Builder::new()
+        .prefix(".rover-write-probe.")
+        .tempfile_in(dir)
+        .map_err(|e| unusable(format!("cannot write in it: {e}")))?;
+    probe.close().map_err(|e| unusable(format!("cannot remove a file in it: {e}")))
 }
 
 /// Whether `scenario` is a study: a `[monte_carlo]` table or a grid of `[[sweep.axis]]`

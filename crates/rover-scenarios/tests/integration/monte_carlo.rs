@@ -273,3 +273,23 @@ fn grid_axes_combine_last_fastest_and_bad_axes_are_refused_by_entry() {
     let message = refused(vec![SweepAxis { path: "rover.nope".into(), ..listed }]);
     assert!(message.starts_with("sweep.axis[0].path: rover.nope: no such field"), "{message}");
 }
+
+#[test]
+fn shards_started_at_once_in_one_folder_all_find_it_usable() {
+    // A Slurm array starts its shards together in the study's folder, and each first checks
+    // that the folder can hold results by writing and removing a probe: a probe shared by
+    // name let one shard remove another's, which then failed with "cannot remove a file".
+    let dir = std::env::temp_dir().join(format!("rover-probe-race-{}", std::process::id()));
+    std::thread::scope(|scope| {
+        let shards: Vec<_> = (0..8)
+            .map(|_| scope.spawn(|| (0..200).map(|_| rover_scenarios::ensure_output_dir(&dir)).collect::<Vec<_>>()))
+            .collect();
+        for shard in shards {
+            for result in shard.join().unwrap() {
+                assert!(result.is_ok(), "{result:?}");
+            }
+        }
+    });
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "no probe left behind");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
