@@ -364,12 +364,9 @@ impl Friction for SoilFriction {
     }
 
     fn reads(&self) -> FrictionReads {
-        FrictionReads {
-            motor_current: self.params.load_balance == LoadBalance::WithWheelSpin,
-            // The wheel-spin balance reads the drive torques' sum alone (`Spin`).
-            drive_torque_sum_only: self.params.load_balance == LoadBalance::WithWheelSpin,
-            position: self.reads_position,
-        }
+        // The wheel-spin balance reads the drive torques, and only their sum (`Spin`).
+        let with_spin = self.params.load_balance == LoadBalance::WithWheelSpin;
+        FrictionReads { motor_current: with_spin, drive_torque_sum_only: with_spin, position: self.reads_position }
     }
 
     fn evaluate(

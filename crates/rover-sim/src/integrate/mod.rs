@@ -297,6 +297,15 @@ pub(crate) fn clip_step(t: f64, h: f64, end: f64) -> (f64, bool) {
     if h >= remaining * (1.0 - 1e-12) { (remaining, true) } else { (h, false) }
 }
 
+/// The forward-difference step of a Jacobian column at a state value (or any quantity)
+/// `value`: `sqrt(eps)` relative, with a floor of 1e-2 for values near zero. One definition
+/// for the integrators' columns and those the rover gives itself
+/// ([`OdeSystem::jacobian_column`]), which must difference by the same step to give the
+/// same bits.
+pub(crate) fn difference_step(value: f64) -> f64 {
+    f64::EPSILON.sqrt() * value.abs().max(1e-2)
+}
+
 /// The next step towards `end` for a proposed `h`, without a sliver of a step before
 /// `end`: the rest is taken in one step if that stretches `h` by at most 25 % (and stays
 /// within `max_step`), and in two equal steps if it is less than `2 h`. The error control

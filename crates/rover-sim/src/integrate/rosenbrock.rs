@@ -53,6 +53,7 @@ struct Returned {
 }
 
 const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
+const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
 
 /// The step's growth factor for the scaled error `err` of a third-order estimate,
 /// `0.9 err^(-1/3)` within `[0.2, 5]` (5 for a zero or NaN error). Outside `[0.005, 100]`
@@ -69,7 +70,6 @@ fn step_factor(err: f64) -> f64 {
         (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0)
     }
 }
-const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
 
 impl Rosenbrock23 {
     /// An integrator with the given (validated) tolerances that refreshes its Jacobian

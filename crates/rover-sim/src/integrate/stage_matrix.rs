@@ -3,7 +3,7 @@
 //! `W = I - h gamma J`, factorised only when `J` changes or `h` leaves a reuse band.
 
 use super::small_inverse::{self, SmallInverse};
-use super::{OdeSystem, ensure_len, lu};
+use super::{OdeSystem, difference_step, ensure_len, lu};
 use crate::SimError;
 
 /// A factorised `W = I - h' gamma J` also serves steps `h` in `[W_REUSE * h', h']`: for a
@@ -147,7 +147,7 @@ impl StageMatrix {
                 continue;
             }
             evaluations += 1;
-            let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
+            let delta = difference_step(x[j]);
             self.probe[j] = x[j] + delta;
             system.rhs(t, &self.probe, &mut self.probe_derivative)?;
             self.probe[j] = x[j];

@@ -2,6 +2,7 @@
 //! actuators' derivatives, and the Jacobian columns the actuators answer alone.
 
 use super::*;
+use crate::integrate::difference_step;
 
 impl OdeSystem for Rover {
     fn dim(&self) -> usize {
@@ -42,7 +43,7 @@ impl OdeSystem for Rover {
                 return Ok(false);
             }
             self.evaluate_at(t, x)?;
-            let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
+            let delta = difference_step(x[j]);
             let turned = self.terrain.euler_trig(x[index::X], x[index::Y], x[j] + delta).rotation_body_to_earth();
             let (u, v) = (x[index::U], x[index::V]);
             column.fill(0.0);
@@ -65,7 +66,7 @@ impl OdeSystem for Rover {
         let len = end - start;
         let (probe, probe_derivative) = self.actuator_probe.split_at_mut(len);
         probe.copy_from_slice(&x[start..end]);
-        let delta = f64::EPSILON.sqrt() * x[j].abs().max(1e-2);
+        let delta = difference_step(x[j]);
         probe[j - start] = x[j] + delta;
         motor.derivatives(probe, voltage, load, &mut probe_derivative[..len]);
         column.fill(0.0);
@@ -166,7 +167,7 @@ impl Rover {
         }
         let first = self.actuated.drive_torque.first().copied().unwrap_or(0.0);
         let sum: f64 = self.actuated.drive_torque.iter().sum();
-        let delta = f64::EPSILON.sqrt() * sum.abs().max(1e-2);
+        let delta = difference_step(sum);
         let mut moved = std::mem::take(&mut self.torque_response.derivative);
         std::mem::swap(&mut self.contact, &mut self.torque_response.contact);
         let complete = self.contact_complete;
